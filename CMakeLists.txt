@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.16)
+project(sorts)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp rospy std_msgs geometry_msgs visualization_msgs message_generation)
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+# catkin sets PYTHON_VERSION; tell pybind11 to use the same interpreter explicitly.
+set(PYBIND11_PYTHON_VERSION ${PYTHON_VERSION})
+find_package(pybind11 REQUIRED)
+
+catkin_python_setup()
+
+add_message_files(FILES
+  AircraftState.msg
+  Traffic.msg
+  AircraftCommand.msg
+  IntentNode.msg)
+add_service_files(FILES
+  IntentQuery.srv)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES sorts_core
+  CATKIN_DEPENDS message_runtime roscpp rospy std_msgs geometry_msgs visualization_msgs
+  DEPENDS EIGEN3)
+
+# ---- The planner core: plain C++17, no ROS types --------------------------------
+add_library(sorts_core STATIC
+  src/primitive_library.cpp
+  src/airport.cpp
+  src/config_yaml.cpp)
+target_include_directories(sorts_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+target_link_libraries(sorts_core PUBLIC yaml-cpp)
+set_target_properties(sorts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---- sorts._core: the core seen from Python --------------------------------------
+# Built into the devel space's Python package (for tests from the build tree)
+# and installed next to the rest of the `sorts` Python package.
+pybind11_add_module(_core src/python_bindings.cpp)
+target_link_libraries(_core PRIVATE sorts_core)
+set_target_properties(_core PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+
+# ---- Install ----------------------------------------------------------------------
+install(TARGETS sorts_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+install(DIRECTORY include/sorts/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# Nodes keep `#!/usr/bin/env python3` so they run on the interpreter first on
+# PATH: the project's venv (Debian's python3 plus torch), see the Makefile.
+file(GLOB SORTS_NODES ${PROJECT_SOURCE_DIR}/scripts/*)
+install(PROGRAMS ${SORTS_NODES} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# ---- Tests ------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  set(SORTS_TEST_DEFS SORTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  catkin_add_gtest(test_primitive_library test/gtest/test_primitive_library.cpp)
+  target_link_libraries(test_primitive_library sorts_core gtest_main)
+  target_compile_definitions(test_primitive_library PRIVATE ${SORTS_TEST_DEFS})
+
+  catkin_add_gtest(test_airport test/gtest/test_airport.cpp)
+  target_link_libraries(test_airport sorts_core gtest_main)
+  target_compile_definitions(test_airport PRIVATE ${SORTS_TEST_DEFS})
+
+  file(GLOB SORTS_ROSTESTS RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
+  foreach(t ${SORTS_ROSTESTS})
+    add_rostest(${t})
+  endforeach()
+endif()

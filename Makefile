@@ -1,0 +1,38 @@
+# SoRTS-ROS: one-command set-up, build, test and demo.
+#   make demo    set up, build, run the main job with defaults
+#   make test    set up, build, run every suite (gtest, pytest, rostest)
+#   make build   set up and build only
+SHELL := /bin/bash
+.DEFAULT_GOAL := build
+ROOT := $(CURDIR)
+
+# Build with Debian's python3 first on PATH (ROS Python lives there); run with
+# the venv first, which is that same python3 plus torch and friends.
+BUILD_ENV := PATH=/usr/bin:/bin:$$PATH
+RUN_ENV := source $(ROOT)/install/setup.bash && export PATH=$(ROOT)/.venv/bin:$$PATH
+COLCON_ARGS := --base-paths . --merge-install --event-handlers console_cohesion- summary- \
+	--cmake-args -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON
+
+.PHONY: setup build test test-gtest test-pytest test-rostest demo clean
+
+setup:
+	@tools/setup.sh
+
+build: setup
+	@mkdir -p log && echo "[build] colcon build (log: log/colcon-build.txt)"
+	@$(BUILD_ENV) colcon --log-base log build $(COLCON_ARGS) > log/colcon-build.txt 2>&1 \
+		|| { cat log/colcon-build.txt; echo "[build] colcon build failed"; exit 1; }
+	@tools/install_cli.sh
+	@echo "[build] ok: install/ (source install/setup.bash), .venv/bin/sorts"
+
+test: build
+	@$(RUN_ENV) && tools/run_tests.sh all
+
+test-gtest test-pytest test-rostest: build
+	@$(RUN_ENV) && tools/run_tests.sh $(@:test-%=%)
+
+demo: build
+	@$(RUN_ENV) && sorts demo --out out/demo
+
+clean:
+	rm -rf build install log out

@@ -1,0 +1,60 @@
+# The airport model: KBTP (Pittsburgh-Butler Regional), runway 08/26, in the
+# airport frame `map` (REP 103; origin at the runway 08 threshold, x along the
+# runway towards the 26 threshold, y to the left ~ north, z up, altitudes MSL).
+# The C++ core (sorts::load_airport) and Python (sorts.airport) read this one
+# file; launch files load it as rosparams under /airport, and nodes parse
+# those rosparams with the same loader. Units are in the key names.
+airport:
+  name: KBTP
+  frame_id: map
+  field_elevation_m: 380.0          # KBTP 1248 ft MSL; TrajAir z of the runway ~0.38 km
+  pattern_altitude_agl_m: 304.8     # 1000 ft AGL, AIM 4-3-3 / AC 90-66C
+  reference_point_m: [735.0, 0.0]   # runway midpoint: centre of the spawn ring and boundary
+  spawn_ring_radius_m: 10000.0      # self-play spawn ring (paper: 10 km)
+  boundary_radius_m: 12000.0        # leaving this circle is "off-track" (paper: 12 km)
+
+  # Rectangular left-traffic pattern (AC 90-66C), used to draw legs and build
+  # pattern-shaped paths. Downwind is flown at downwind_offset_m from the
+  # runway centreline; the base turn starts base_extension_m past the threshold
+  # (about 45 degrees past it when equal to the offset).
+  pattern:
+    downwind_offset_m: 1400.0       # 0.75 nmi (AC 90-66C: 1/2 to 1 nmi)
+    base_extension_m: 1400.0
+    min_final_m: 402.0              # final at least 1/4 statute mile
+    entry_leg_m: 2000.0             # length of the 45-degree entry leg to midfield downwind
+
+  # Landing goal region, in each runway's frame: "along" is the distance
+  # before the threshold on the approach side (negative past it), "cross" the
+  # distance from the extended centreline, altitudes above field elevation.
+  goal:
+    along_min_m: -200.0
+    along_max_m: 1500.0
+    cross_max_m: 200.0
+    agl_min_m: -150.0               # ADS-B altitudes of real tracks dip below the field
+    agl_max_m: 250.0
+    heading_tolerance_deg: 30.0     # |heading - landing heading|
+
+  runways:
+    - name: "08"
+      threshold_m: [0.0, 0.0]
+      landing_heading_deg: 0.0      # map-frame heading of an aircraft landing on it
+      length_m: 1470.0
+      traffic: left
+    - name: "26"
+      threshold_m: [1470.0, 0.0]
+      landing_heading_deg: 180.0
+      length_m: 1470.0
+      traffic: left
+
+  # The 8 compass entry directions: bearing from the reference point, in the
+  # map frame, counter-clockwise from +x (east). The order fixes direction
+  # indices everywhere (goal codes, reference-path files).
+  entry_directions:
+    - {name: N, bearing_deg: 90.0}
+    - {name: NE, bearing_deg: 45.0}
+    - {name: E, bearing_deg: 0.0}
+    - {name: SE, bearing_deg: -45.0}
+    - {name: S, bearing_deg: -90.0}
+    - {name: SW, bearing_deg: -135.0}
+    - {name: W, bearing_deg: 180.0}
+    - {name: NW, bearing_deg: 135.0}

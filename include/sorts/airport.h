@@ -1,0 +1,84 @@
+// The airport model: runways, traffic pattern, landing goal regions, the
+// spawn ring and the off-track boundary, in the airport frame `map`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace sorts {
+
+// Landing goal region in a runway's frame (see config/airport.yaml).
+struct GoalRegion {
+  double along_min = -200.0;  // [m] distance before the threshold; negative = past it
+  double along_max = 1500.0;
+  double cross_max = 200.0;   // [m] from the extended centreline
+  double agl_min = -150.0;    // [m] above field elevation
+  double agl_max = 250.0;
+  double heading_tolerance = 0.5236;  // [rad]
+};
+
+struct PatternGeometry {
+  double downwind_offset = 1400.0;  // [m] downwind leg from the runway centreline
+  double base_extension = 1400.0;   // [m] base leg this far past the threshold
+  double min_final = 402.0;         // [m]
+  double entry_leg = 2000.0;        // [m] 45-degree entry leg
+};
+
+struct Runway {
+  std::string name;
+  Eigen::Vector2d threshold = Eigen::Vector2d::Zero();  // [m]
+  double landing_heading = 0.0;                         // [rad] map frame
+  double length = 0.0;                                  // [m]
+  int pattern_side = +1;  // +1: left traffic (pattern on the left of the landing direction)
+
+  Eigen::Vector2d direction() const;     // unit vector of the landing direction
+  Eigen::Vector2d pattern_normal() const;  // unit vector from the runway towards the pattern side
+  Eigen::Vector2d departure_end() const;
+};
+
+// Corners of a runway's rectangular traffic pattern, in flying order.
+struct PatternLegs {
+  Eigen::Vector2d entry_start;      // start of the 45-degree entry leg
+  Eigen::Vector2d downwind_entry;   // joins downwind abeam midfield
+  Eigen::Vector2d crosswind_end;    // start of downwind, abeam the departure end
+  Eigen::Vector2d base_start;       // end of downwind: turn to base
+  Eigen::Vector2d final_start;      // turn to final on the extended centreline
+  Eigen::Vector2d threshold;
+};
+
+struct EntryDirection {
+  std::string name;  // N, NE, E, ...
+  double bearing;    // [rad] from the reference point, counter-clockwise from +x
+};
+
+struct Airport {
+  std::string name;
+  std::string frame_id = "map";
+  double field_elevation = 0.0;          // [m] MSL
+  double pattern_altitude_agl = 304.8;   // [m]
+  Eigen::Vector2d reference_point = Eigen::Vector2d::Zero();
+  double spawn_ring_radius = 10000.0;    // [m]
+  double boundary_radius = 12000.0;      // [m]
+  PatternGeometry pattern;
+  GoalRegion goal;
+  std::vector<Runway> runways;
+  std::vector<EntryDirection> entry_directions;
+
+  double pattern_altitude_msl() const { return field_elevation + pattern_altitude_agl; }
+  // Index of a runway or entry direction by name; -1 when unknown.
+  int runway_index(const std::string& name) const;
+  int entry_index(const std::string& name) const;
+
+  // Is an aircraft at `position` with `heading` in the landing goal region of
+  // runway `runway`, aligned with it? Throws std::out_of_range for a bad index.
+  bool in_goal(int runway, const Eigen::Vector3d& position, double heading) const;
+  // Has it left the off-track boundary?
+  bool outside_boundary(const Eigen::Vector3d& position) const;
+  // The point on the spawn ring at `bearing`.
+  Eigen::Vector2d spawn_point(double bearing) const;
+  PatternLegs pattern_legs(int runway) const;
+};
+
+}  // namespace sorts

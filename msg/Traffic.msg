@@ -1,0 +1,3 @@
+# The traffic picture: every aircraft in the airspace at one instant.
+std_msgs/Header header     # stamp: the instant (sim time) [s]; frame_id: "map"
+AircraftState[] aircraft   # one entry per aircraft, any order; ids are unique

@@ -1,0 +1,72 @@
+#include "sorts/airport.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "sorts/units.h"
+
+namespace sorts {
+
+Eigen::Vector2d Runway::direction() const {
+  return {std::cos(landing_heading), std::sin(landing_heading)};
+}
+
+Eigen::Vector2d Runway::pattern_normal() const {
+  const Eigen::Vector2d d = direction();
+  return static_cast<double>(pattern_side) * Eigen::Vector2d(-d.y(), d.x());
+}
+
+Eigen::Vector2d Runway::departure_end() const { return threshold + length * direction(); }
+
+int Airport::runway_index(const std::string& runway_name) const {
+  for (size_t i = 0; i < runways.size(); ++i) {
+    if (runways[i].name == runway_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int Airport::entry_index(const std::string& entry_name) const {
+  for (size_t i = 0; i < entry_directions.size(); ++i) {
+    if (entry_directions[i].name == entry_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+bool Airport::in_goal(int runway, const Eigen::Vector3d& position, double heading) const {
+  const Runway& rwy = runways.at(static_cast<size_t>(runway));
+  const Eigen::Vector2d d = rwy.direction();
+  const Eigen::Vector2d rel = position.head<2>() - rwy.threshold;
+  const double along = -rel.dot(d);  // positive before the threshold, on the approach side
+  const double cross = std::abs(d.x() * rel.y() - d.y() * rel.x());
+  const double agl = position.z() - field_elevation;
+  const double heading_error = std::abs(units::wrap_angle(heading - rwy.landing_heading));
+  return along >= goal.along_min && along <= goal.along_max && cross <= goal.cross_max &&
+         agl >= goal.agl_min && agl <= goal.agl_max && heading_error <= goal.heading_tolerance;
+}
+
+bool Airport::outside_boundary(const Eigen::Vector3d& position) const {
+  return (position.head<2>() - reference_point).norm() > boundary_radius;
+}
+
+Eigen::Vector2d Airport::spawn_point(double bearing) const {
+  return reference_point + spawn_ring_radius * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
+}
+
+PatternLegs Airport::pattern_legs(int runway) const {
+  const Runway& rwy = runways.at(static_cast<size_t>(runway));
+  const Eigen::Vector2d d = rwy.direction();
+  const Eigen::Vector2d n = rwy.pattern_normal();
+  const double off = pattern.downwind_offset;
+  PatternLegs legs;
+  legs.threshold = rwy.threshold;
+  legs.final_start = rwy.threshold - pattern.base_extension * d;
+  legs.base_start = legs.final_start + off * n;
+  legs.crosswind_end = rwy.departure_end() + off * n;
+  legs.downwind_entry = rwy.threshold + 0.5 * rwy.length * d + off * n;
+  // Downwind is flown along -d; a 45-degree entry arrives from outside the
+  // pattern and from ahead of the midfield point.
+  legs.entry_start = legs.downwind_entry + pattern.entry_leg / std::sqrt(2.0) * (n + d);
+  return legs;
+}
+
+}  // namespace sorts

@@ -1,0 +1,195 @@
+#include "sorts/config_yaml.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+#include "sorts/units.h"
+
+namespace sorts {
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open config file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Reads a YAML document and returns the map under `section`, or the whole
+// document when it is that map already (rosparam namespaces hold it so).
+YAML::Node section_of(const std::string& text, const std::string& source, const std::string& section) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(source + ": not valid YAML: " + e.what());
+  }
+  if (!root.IsMap()) throw std::runtime_error(source + ": expected a YAML map");
+  if (root[section]) {
+    if (!root[section].IsMap()) throw std::runtime_error(source + ": '" + section + "' is not a map");
+    return root[section];
+  }
+  return root;
+}
+
+class Reader {
+ public:
+  Reader(std::string source, std::string prefix) : source_(std::move(source)), prefix_(std::move(prefix)) {}
+
+  YAML::Node child(const YAML::Node& node, const std::string& key) const {
+    const YAML::Node value = node[key];
+    if (!value) throw error(key, "is missing");
+    return value;
+  }
+
+  double number(const YAML::Node& node, const std::string& key) const {
+    const YAML::Node value = child(node, key);
+    double x;
+    try {
+      x = value.as<double>();
+    } catch (const YAML::Exception&) {
+      throw error(key, "is not a number");
+    }
+    if (!std::isfinite(x)) throw error(key, "is not finite");
+    return x;
+  }
+
+  double number_or(const YAML::Node& node, const std::string& key, double fallback) const {
+    return node[key] ? number(node, key) : fallback;
+  }
+
+  std::string text(const YAML::Node& node, const std::string& key) const {
+    try {
+      return child(node, key).as<std::string>();
+    } catch (const YAML::Exception&) {
+      throw error(key, "is not a string");
+    }
+  }
+
+  std::vector<double> numbers(const YAML::Node& node, const std::string& key) const {
+    const YAML::Node list = child(node, key);
+    if (!list.IsSequence()) throw error(key, "is not a list");
+    std::vector<double> out;
+    for (size_t i = 0; i < list.size(); ++i) {
+      double x;
+      try {
+        x = list[i].as<double>();
+      } catch (const YAML::Exception&) {
+        throw error(key + "[" + std::to_string(i) + "]", "is not a number");
+      }
+      if (!std::isfinite(x)) throw error(key + "[" + std::to_string(i) + "]", "is not finite");
+      out.push_back(x);
+    }
+    return out;
+  }
+
+  Eigen::Vector2d point(const YAML::Node& node, const std::string& key) const {
+    const std::vector<double> xy = numbers(node, key);
+    if (xy.size() != 2) throw error(key, "must be [x, y]");
+    return {xy[0], xy[1]};
+  }
+
+  std::runtime_error error(const std::string& key, const std::string& what) const {
+    return std::runtime_error(source_ + ": " + prefix_ + key + " " + what);
+  }
+
+ private:
+  std::string source_;
+  std::string prefix_;
+};
+
+}  // namespace
+
+Airport airport_from_yaml(const std::string& text, const std::string& source) {
+  const YAML::Node a = section_of(text, source, "airport");
+  const Reader r(source, "airport.");
+  Airport airport;
+  airport.name = a["name"] ? r.text(a, "name") : "airport";
+  airport.frame_id = a["frame_id"] ? r.text(a, "frame_id") : "map";
+  airport.field_elevation = r.number(a, "field_elevation_m");
+  airport.pattern_altitude_agl = r.number(a, "pattern_altitude_agl_m");
+  airport.reference_point = r.point(a, "reference_point_m");
+  airport.spawn_ring_radius = r.number(a, "spawn_ring_radius_m");
+  airport.boundary_radius = r.number(a, "boundary_radius_m");
+  if (airport.spawn_ring_radius <= 0.0 || airport.boundary_radius <= airport.spawn_ring_radius) {
+    throw r.error("boundary_radius_m", "must exceed spawn_ring_radius_m > 0");
+  }
+
+  const YAML::Node p = r.child(a, "pattern");
+  const Reader rp(source, "airport.pattern.");
+  airport.pattern.downwind_offset = rp.number(p, "downwind_offset_m");
+  airport.pattern.base_extension = rp.number(p, "base_extension_m");
+  airport.pattern.min_final = rp.number(p, "min_final_m");
+  airport.pattern.entry_leg = rp.number(p, "entry_leg_m");
+  if (airport.pattern.base_extension < airport.pattern.min_final) {
+    throw rp.error("base_extension_m", "is shorter than min_final_m");
+  }
+
+  const YAML::Node g = r.child(a, "goal");
+  const Reader rg(source, "airport.goal.");
+  airport.goal.along_min = rg.number(g, "along_min_m");
+  airport.goal.along_max = rg.number(g, "along_max_m");
+  airport.goal.cross_max = rg.number(g, "cross_max_m");
+  airport.goal.agl_min = rg.number(g, "agl_min_m");
+  airport.goal.agl_max = rg.number(g, "agl_max_m");
+  airport.goal.heading_tolerance = units::deg(rg.number(g, "heading_tolerance_deg"));
+  if (airport.goal.along_min >= airport.goal.along_max || airport.goal.agl_min >= airport.goal.agl_max) {
+    throw rg.error("along_min_m", "and agl_min_m must be below their maxima");
+  }
+
+  const YAML::Node runways = r.child(a, "runways");
+  if (!runways.IsSequence() || runways.size() == 0) throw r.error("runways", "must be a non-empty list");
+  for (size_t i = 0; i < runways.size(); ++i) {
+    const Reader rr(source, "airport.runways[" + std::to_string(i) + "].");
+    Runway rwy;
+    rwy.name = rr.text(runways[i], "name");
+    rwy.threshold = rr.point(runways[i], "threshold_m");
+    rwy.landing_heading = units::wrap_angle(units::deg(rr.number(runways[i], "landing_heading_deg")));
+    rwy.length = rr.number(runways[i], "length_m");
+    const std::string traffic = rr.text(runways[i], "traffic");
+    if (traffic != "left" && traffic != "right") throw rr.error("traffic", "must be 'left' or 'right'");
+    rwy.pattern_side = traffic == "left" ? +1 : -1;
+    airport.runways.push_back(rwy);
+  }
+
+  const YAML::Node entries = r.child(a, "entry_directions");
+  if (!entries.IsSequence() || entries.size() == 0) {
+    throw r.error("entry_directions", "must be a non-empty list");
+  }
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const Reader re(source, "airport.entry_directions[" + std::to_string(i) + "].");
+    airport.entry_directions.push_back(
+        EntryDirection{re.text(entries[i], "name"), units::wrap_angle(units::deg(re.number(entries[i], "bearing_deg")))});
+  }
+  return airport;
+}
+
+Airport load_airport(const std::string& path) { return airport_from_yaml(read_file(path), path); }
+
+PrimitiveLibraryConfig primitive_config_from_yaml(const std::string& text, const std::string& source) {
+  const YAML::Node p = section_of(text, source, "primitives");
+  const Reader r(source, "primitives.");
+  PrimitiveLibraryConfig config;
+  for (double kt : r.numbers(p, "airspeeds_kt")) config.airspeeds.push_back(units::knots(kt));
+  for (double deg : r.numbers(p, "bank_angles_deg")) config.banks.push_back(units::deg(deg));
+  for (double fpm : r.numbers(p, "vertical_rates_fpm")) config.vertical_rates.push_back(units::fpm(fpm));
+  config.duration = r.number(p, "duration_s");
+  const double samples = r.number(p, "samples");
+  if (samples != std::floor(samples) || samples < 2 || samples > 10000) {
+    throw r.error("samples", "must be an integer from 2 to 10000");
+  }
+  config.samples = static_cast<int>(samples);
+  config.gravity = r.number_or(p, "gravity_mps2", 9.81);
+  return config;
+}
+
+PrimitiveLibraryConfig load_primitive_config(const std::string& path) {
+  return primitive_config_from_yaml(read_file(path), path);
+}
+
+}  // namespace sorts

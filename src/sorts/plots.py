@@ -1,0 +1,58 @@
+"""Plots people would rather look at than read (matplotlib, no display needed)."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def _draw_airport(ax, airport):
+    for i, rwy in enumerate(airport.runways):
+        end = rwy.departure_end()
+        ax.plot([rwy.threshold[0] / 1e3, end[0] / 1e3], [rwy.threshold[1] / 1e3, end[1] / 1e3],
+                color="k", lw=4, solid_capstyle="butt")
+        label = rwy.threshold - 400.0 * rwy.direction()
+        ax.text(label[0] / 1e3, label[1] / 1e3, rwy.name, ha="center", va="center", fontsize=9)
+        legs = airport.pattern_legs(i)
+        pts = np.array([legs.entry_start, legs.downwind_entry, legs.base_start, legs.final_start,
+                        legs.threshold]) / 1e3
+        ax.plot(pts[:, 0], pts[:, 1], color="orange", lw=1.2, label="pattern %s" % rwy.name)
+        up = np.array([end, legs.crosswind_end, legs.downwind_entry]) / 1e3
+        ax.plot(up[:, 0], up[:, 1], color="orange", lw=1.2, ls=":")
+        g = airport.goal
+        d, n = rwy.direction(), np.array([-rwy.direction()[1], rwy.direction()[0]])
+        corners = [rwy.threshold - a * d + c * n for a, c in
+                   ((g.along_min, -g.cross_max), (g.along_max, -g.cross_max), (g.along_max, g.cross_max),
+                    (g.along_min, g.cross_max), (g.along_min, -g.cross_max))]
+        corners = np.array(corners) / 1e3
+        ax.fill(corners[:, 0], corners[:, 1], color="green", alpha=0.4)
+    t = np.linspace(0, 2 * np.pi, 361)
+    c = airport.reference_point / 1e3
+    for radius, color, name in ((airport.spawn_ring_radius, "tab:cyan", "spawn ring"),
+                                (airport.boundary_radius, "tab:red", "boundary")):
+        ax.plot(c[0] + radius / 1e3 * np.cos(t), c[1] + radius / 1e3 * np.sin(t), color=color, lw=1,
+                label="%s %.0f km" % (name, radius / 1e3))
+
+
+def plot_airport(airport, library, path):
+    """The airport model, with the successor fan of every primitive flown from
+    each entry point on the spawn ring, heading inbound."""
+    fig, ax = plt.subplots(figsize=(8, 8))
+    _draw_airport(ax, airport)
+    for entry in airport.entry_directions:
+        p = airport.spawn_point(entry.bearing)
+        fan, _ = library.place_all(p[0], p[1], airport.pattern_altitude_msl(), entry.bearing + np.pi)
+        for traj in fan:
+            ax.plot(traj[0] / 1e3, traj[1] / 1e3, color="tab:blue", lw=0.3, alpha=0.5)
+        ax.text(p[0] / 1e3 * 1.12, p[1] / 1e3 * 1.12, entry.name, ha="center", va="center")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [km] (along runway 08 -> 26)")
+    ax.set_ylabel("y [km] (left of runway 08, ~north)")
+    ax.set_title("%s airport model and the %d-primitive fan (%.0f s) at each entry"
+                 % (airport.name, library.size, library.duration), fontsize=10)
+    ax.legend(loc="lower left", fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,202 @@
+// The primitive library: kinematics, placement, and agreement with the
+// paper's published library (../shared/reference/primitives).
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sorts/config_yaml.h"
+#include "sorts/primitive_library.h"
+#include "sorts/units.h"
+
+using sorts::PrimitiveLibrary;
+namespace u = sorts::units;
+
+namespace {
+
+const std::string kSourceDir = SORTS_SOURCE_DIR;
+
+PrimitiveLibrary default_library() {
+  return PrimitiveLibrary(sorts::load_primitive_config(kSourceDir + "/config/primitives.yaml"));
+}
+
+int find_id(const PrimitiveLibrary& lib, double v, double bank, double w) {
+  for (int i = 0; i < lib.size(); ++i) {
+    const auto& s = lib.spec(i);
+    if (std::abs(s.airspeed - v) < 1e-3 && std::abs(s.bank - bank) < 1e-6 &&
+        std::abs(s.vertical_rate - w) < 1e-6) {
+      return i;
+    }
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST(PrimitiveLibrary, DefaultGridHas252PrimitivesOf20Samples) {
+  const PrimitiveLibrary lib = default_library();
+  EXPECT_EQ(lib.size(), 252);
+  EXPECT_EQ(lib.samples(), 20);
+  EXPECT_DOUBLE_EQ(lib.sample_time(0), 0.0);
+  EXPECT_DOUBLE_EQ(lib.sample_time(19), 20.0);
+  // Every primitive starts at the origin.
+  for (int i = 0; i < lib.size(); ++i) EXPECT_LT(lib.body_trajectory(i).col(0).norm(), 1e-12);
+}
+
+TEST(PrimitiveLibrary, IdsFollowTheConfigGridOrder) {
+  const PrimitiveLibrary lib = default_library();
+  const int id = lib.id(2, 7, 5);
+  EXPECT_EQ(lib.spec(id).airspeed_index, 2);
+  EXPECT_EQ(lib.spec(id).bank_index, 7);
+  EXPECT_EQ(lib.spec(id).vertical_rate_index, 5);
+  EXPECT_NEAR(lib.spec(id).airspeed, u::knots(100.0), 1e-9);
+  EXPECT_NEAR(lib.spec(id).bank, u::deg(15.0), 1e-12);
+  EXPECT_NEAR(lib.spec(id).vertical_rate, u::fpm(500.0), 1e-12);
+  EXPECT_THROW(lib.id(4, 0, 0), std::out_of_range);
+}
+
+TEST(PrimitiveLibrary, StraightLevelFliesAtAirspeed) {
+  const PrimitiveLibrary lib = default_library();
+  const int id = find_id(lib, u::knots(80.0), 0.0, 0.0);
+  ASSERT_GE(id, 0);
+  const Eigen::Matrix3Xd p = lib.body_trajectory(id);
+  EXPECT_NEAR(p(0, 19), u::knots(80.0) * 20.0, 1e-9);
+  EXPECT_NEAR(p(1, 19), 0.0, 1e-12);
+  EXPECT_NEAR(p(2, 19), 0.0, 1e-12);
+}
+
+TEST(PrimitiveLibrary, ClimbShortensTheHorizontalTrack) {
+  const PrimitiveLibrary lib = default_library();
+  const double v = u::knots(60.0), w = u::fpm(1000.0);
+  const int id = find_id(lib, v, 0.0, w);
+  ASSERT_GE(id, 0);
+  const Eigen::Matrix3Xd p = lib.body_trajectory(id);
+  EXPECT_NEAR(p(0, 19), std::sqrt(v * v - w * w) * 20.0, 1e-9);
+  EXPECT_NEAR(p(2, 19), w * 20.0, 1e-9);
+  // Speed along the path is the airspeed.
+  const double dt = lib.sample_time(1);
+  EXPECT_NEAR((p.col(1) - p.col(0)).norm() / dt, v, 1e-9);
+}
+
+TEST(PrimitiveLibrary, PositiveBankIsACoordinatedLeftTurn) {
+  const PrimitiveLibrary lib = default_library();
+  const double v = u::knots(100.0), bank = u::deg(30.0);
+  const int id = find_id(lib, v, bank, 0.0);
+  ASSERT_GE(id, 0);
+  const double r = 9.81 * std::tan(bank) / v;
+  EXPECT_NEAR(lib.spec(id).yaw_rate, r, 1e-12);
+  const double radius = v / r;
+  const Eigen::Matrix3Xd p = lib.body_trajectory(id);
+  for (int k = 0; k < lib.samples(); ++k) {
+    // On the circle of the turn, centred on the left of the start.
+    EXPECT_NEAR(std::hypot(p(0, k), p(1, k) - radius), radius, 1e-6);
+  }
+  EXPECT_GT(p(1, 19), 0.0);  // left = +y
+  const sorts::Pose end = lib.end_pose(id, sorts::Pose{});
+  EXPECT_NEAR(end.heading, u::wrap_angle(r * 20.0), 1e-12);
+}
+
+TEST(PrimitiveLibrary, PlaceRotatesAndTranslates) {
+  const PrimitiveLibrary lib = default_library();
+  sorts::Pose start;
+  start.position = Eigen::Vector3d(1000.0, -500.0, 700.0);
+  start.heading = u::deg(90.0);
+  const int id = find_id(lib, u::knots(80.0), 0.0, 0.0);
+  const Eigen::Matrix3Xd p = lib.place(id, start);
+  // Heading north (+y): the straight primitive runs along +y.
+  EXPECT_NEAR(p(0, 19), 1000.0, 1e-9);
+  EXPECT_NEAR(p(1, 19), -500.0 + u::knots(80.0) * 20.0, 1e-9);
+  EXPECT_NEAR(p(2, 19), 700.0, 1e-9);
+}
+
+TEST(PrimitiveLibrary, PlaceAllMatchesPlaceForEveryPrimitive) {
+  const PrimitiveLibrary lib = default_library();
+  sorts::Pose start;
+  start.position = Eigen::Vector3d(-3000.0, 2500.0, 690.0);
+  start.heading = 2.3;
+  sorts::SuccessorTrajectories all;
+  lib.place_all(start, all);
+  ASSERT_EQ(all.x.rows(), lib.size());
+  ASSERT_EQ(all.x.cols(), lib.samples());
+  double worst = 0.0;
+  for (int i = 0; i < lib.size(); ++i) {
+    const Eigen::Matrix3Xd p = lib.place(i, start);
+    for (int k = 0; k < lib.samples(); ++k) {
+      worst = std::max(worst, (p.col(k) - Eigen::Vector3d(all.x(i, k), all.y(i, k), all.z(i, k))).norm());
+    }
+    EXPECT_NEAR(all.end_heading(i), lib.end_pose(i, start).heading, 1e-12);
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(PrimitiveLibrary, UnusableConfigsAreRefusedWithAReason) {
+  sorts::PrimitiveLibraryConfig config;
+  config.airspeeds = {30.0};
+  config.banks = {0.0};
+  config.vertical_rates = {40.0};  // faster than the airspeed
+  try {
+    PrimitiveLibrary lib(config);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("vertical rate"), std::string::npos) << e.what();
+  }
+  config.vertical_rates = {0.0};
+  config.samples = 1;
+  EXPECT_THROW(PrimitiveLibrary{config}, std::invalid_argument);
+}
+
+// The paper's library, sample by sample. Reference primitives are matched to
+// ours by their (airspeed, bank, vertical rate), so the orderings may differ.
+TEST(PrimitiveLibrary, AgreesWithThePublishedLibraryWithin1m) {
+  const char* env = std::getenv("SORTS_REFERENCE_DIR");
+  const std::string ref = env ? std::string(env) : kSourceDir + "/../shared/reference";
+  std::ifstream index(ref + "/primitives/traj_index_0SI.txt");
+  std::ifstream lib_file(ref + "/primitives/traj_lib_0SI.txt");
+  if (!index || !lib_file) {
+    GTEST_SKIP() << "reference library not found under " << ref
+                 << "/primitives (set SORTS_REFERENCE_DIR); skipping the comparison";
+  }
+  const PrimitiveLibrary lib = default_library();
+  int compared = 0;
+  double worst = 0.0;
+  int worst_ref = -1;
+  std::string line;
+  while (std::getline(index, line)) {
+    if (line.empty()) continue;
+    std::istringstream row(line);
+    int ref_id;
+    double speed, bank, vrate_fpm;
+    ASSERT_TRUE(row >> ref_id >> speed >> bank >> vrate_fpm) << "bad index line: " << line;
+    std::string header, xs, ys, zs;
+    ASSERT_TRUE(std::getline(lib_file, header) && std::getline(lib_file, xs) && std::getline(lib_file, ys) &&
+                std::getline(lib_file, zs));
+    std::istringstream hs(header);
+    int lib_id;
+    hs >> lib_id;
+    ASSERT_EQ(lib_id, ref_id) << "index and library files disagree";
+    const int id = find_id(lib, speed, bank, u::fpm(vrate_fpm));
+    ASSERT_GE(id, 0) << "no primitive for reference " << ref_id;
+    const Eigen::Matrix3Xd ours = lib.body_trajectory(id);
+    std::istringstream rows[3] = {std::istringstream(xs), std::istringstream(ys), std::istringstream(zs)};
+    for (int k = 0; k < lib.samples(); ++k) {
+      Eigen::Vector3d theirs;
+      for (int c = 0; c < 3; ++c) ASSERT_TRUE(rows[c] >> theirs(c)) << "short row in reference " << ref_id;
+      const double d = (ours.col(k) - theirs).norm();
+      if (d > worst) {
+        worst = d;
+        worst_ref = ref_id;
+      }
+    }
+    ++compared;
+  }
+  EXPECT_EQ(compared, 252);
+  std::cout << "[ reference ] compared " << compared << " primitives x " << lib.samples()
+            << " samples; largest difference " << worst << " m (reference primitive " << worst_ref << ")"
+            << std::endl;
+  RecordProperty("largest_difference_m", std::to_string(worst));
+  EXPECT_LT(worst, 1.0);
+}
