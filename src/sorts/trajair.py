@@ -17,6 +17,7 @@ in a ``ReadReport``.
 
 import collections
 import dataclasses
+import decimal
 import glob
 import logging
 import math
@@ -89,7 +90,10 @@ def _parse_row(fields, previous_frame):
         raise _RowError("wrong column count", "expected 7 columns (frame id x y z wind_x wind_y), found %d" % len(fields))
     try:
         values = [float(f) for f in fields]
-    except ValueError:
+        # km -> m by moving the decimal point, so the metre value is the
+        # correctly rounded one and write_scene can reproduce the text exactly.
+        values[2:5] = [_km_text_to_m(f) for f in fields[2:5]]
+    except (ValueError, decimal.InvalidOperation):
         raise _RowError("non-numeric value", "non-numeric value") from None
     if not all(math.isfinite(v) for v in values):
         raise _RowError("NaN or infinite value", "NaN or infinite value")
@@ -98,12 +102,12 @@ def _parse_row(fields, previous_frame):
         raise _RowError("bad aircraft id", "aircraft id %r is not a non-negative integer" % fields[1])
     if previous_frame is not None and frame < previous_frame:
         raise _RowError("time going backwards", "time goes backwards (frame %s after %s)" % (fields[0], previous_frame))
-    x, y, z = values[2] * KM, values[3] * KM, values[4] * KM
+    x, y, z = values[2], values[3], values[4]
     if math.hypot(x, y) > MAX_RANGE_M:
         raise _RowError("position out of range", "position %.1f km from the airport (limit %.0f km)"
                          % (math.hypot(x, y) / KM, MAX_RANGE_M / KM))
     if not ALTITUDE_RANGE_M[0] <= z <= ALTITUDE_RANGE_M[1]:
-        raise _RowError("altitude out of range", "altitude %.3f km out of range" % values[4])
+        raise _RowError("altitude out of range", "altitude %.3f km out of range" % (z / KM))
     if abs(values[5]) > MAX_WIND_MPS or abs(values[6]) > MAX_WIND_MPS:
         raise _RowError("wind out of range", "wind over %.0f m/s" % MAX_WIND_MPS)
     return frame, int(ident), x, y, z, values[5], values[6]
@@ -168,32 +172,29 @@ def iter_folder(folder, strict=False, report=None):
         yield scene
 
 
-def _exact_km(metres):
-    """km values whose float reading times 1000 gives back exactly ``metres``,
-    so that write -> read round-trips bit for bit."""
-    km = np.asarray(metres, dtype=float) / KM
-    for direction in (np.inf, -np.inf):
-        bad = km * KM != metres
-        if not bad.any():
-            break
-        step = np.nextafter(km, direction)
-        km = np.where(bad & (step * KM == metres), step, km)
-    return km
+def _km_text_to_m(text):
+    return float(decimal.Decimal(text).scaleb(3))
+
+
+def _m_to_km_text(metres):
+    """The km text whose reading gives back exactly ``metres``: the shortest
+    decimal of the metre value with the point moved three places."""
+    text = format(decimal.Decimal(repr(float(metres))).scaleb(-3).normalize(), "f")
+    return text if "." in text else text + ".0"
 
 
 def write_scene(scene, path):
     """Write a scene in the TrajAir text format, rows ordered by frame then id."""
     rows = []
     for ident, tr in scene.tracks.items():
-        km = np.column_stack([_exact_km(tr.xyz[:, k]) for k in range(3)])
         for i in range(len(tr)):
-            rows.append((tr.t[i], ident, km[i], tr.wind[i]))
+            rows.append((tr.t[i], ident, tr.xyz[i], tr.wind[i]))
     rows.sort(key=lambda r: (r[0], r[1]))
     with open(path, "w") as out:
-        for frame, ident, km, wind in rows:
+        for frame, ident, xyz, wind in rows:
             frame_text = "%d" % frame if float(frame).is_integer() else repr(float(frame))
-            out.write("%s %d %r %r %r %r %r\n" % (frame_text, ident, float(km[0]), float(km[1]),
-                                                  float(km[2]), float(wind[0]), float(wind[1])))
+            out.write("%s %d %s %s %s %r %r\n" % (frame_text, ident, _m_to_km_text(xyz[0]), _m_to_km_text(xyz[1]),
+                                                  _m_to_km_text(xyz[2]), float(wind[0]), float(wind[1])))
 
 
 def read_csv_track(path, aircraft_id=0):
