@@ -22,9 +22,13 @@ add_message_files(FILES
   AircraftState.msg
   Traffic.msg
   AircraftCommand.msg
-  IntentNode.msg)
+  IntentNode.msg
+  SimStatus.msg)
 add_service_files(FILES
-  IntentQuery.srv)
+  IntentQuery.srv
+  SpawnAircraft.srv
+  RemoveAircraft.srv
+  ResetSimulation.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(

@@ -1,3 +1,5 @@
 # The traffic picture: every aircraft in the airspace at one instant.
 std_msgs/Header header     # stamp: the instant (sim time) [s]; frame_id: "map"
 AircraftState[] aircraft   # one entry per aircraft, any order; ids are unique
+bool decision              # true: planners answer this picture with an AircraftCommand
+                           # (decision_stamp = header.stamp); lockstep sim time waits for them

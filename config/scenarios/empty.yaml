@@ -1,0 +1,2 @@
+# No aircraft at start: spawn them with the /flight_sim/spawn service.
+aircraft: []

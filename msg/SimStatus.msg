@@ -1,0 +1,7 @@
+# Health of the flight simulator, published once per traffic picture.
+std_msgs/Header header       # stamp: sim time [s]
+float64 sim_time             # [s]
+float64 real_time_factor     # sim seconds per wall second since the start (or last reset)
+uint32 decisions             # decision pictures published so far
+int32[] aircraft_ids         # autonomous aircraft ...
+uint32[] deadline_misses     # ... and how often each missed the lockstep decision deadline
