@@ -3,6 +3,7 @@
     sorts primitives export FILE [--index FILE] [--config YAML]
     sorts primitives compare [--reference DIR] [--json]
     sorts airport plot --out PNG
+    sorts sim bench [--aircraft N ...] [--json]
     sorts demo [--out DIR]
 """
 
@@ -84,6 +85,19 @@ def _cmd_demo(args):
     return 0
 
 
+def _cmd_sim_bench(args):
+    from sorts import sim_bench
+
+    result = sim_bench.bench(tuple(args.aircraft), args.seconds)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        for r in result["results"]:
+            print("%(aircraft)3d aircraft: %(real_time_factor)7.1f x real time (%(sim_seconds).0f sim s in "
+                  "%(wall_seconds).2f s, %(step_hz).0f Hz steps)" % r)
+    return 0
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="sorts", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -112,6 +126,15 @@ def build_parser():
     plot.add_argument("--out", required=True, help="PNG file to write")
     plot.add_argument("--config", help="airport YAML (default: the package's config/airport.yaml)")
     plot.set_defaults(func=_cmd_airport_plot)
+
+    sim = sub.add_parser("sim", help="the flight simulator")
+    sim_sub = sim.add_subparsers(dest="action", metavar="ACTION")
+    sim_sub.required = True
+    bench = sim_sub.add_parser("bench", help="how much faster than real time it runs, without a planner")
+    bench.add_argument("--aircraft", type=int, nargs="+", default=[2, 4, 16], help="fleet sizes (default 2 4 16)")
+    bench.add_argument("--seconds", type=float, default=300.0, help="sim seconds per run (default 300)")
+    bench.add_argument("--json", action="store_true", help="print one JSON object")
+    bench.set_defaults(func=_cmd_sim_bench)
 
     demo = sub.add_parser("demo", help="the package's main job with defaults (run by make demo)")
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
