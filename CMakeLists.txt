@@ -63,8 +63,11 @@ install(DIRECTORY include/sorts/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATIO
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # Nodes keep `#!/usr/bin/env python3` so they run on the interpreter first on
 # PATH: the project's venv (Debian's python3 plus torch), see the Makefile.
-file(GLOB SORTS_NODES ${PROJECT_SOURCE_DIR}/scripts/*)
-install(PROGRAMS ${SORTS_NODES} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS
+  scripts/airport_markers
+  scripts/flight_sim
+  scripts/traffic_markers
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Tests ------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
@@ -79,8 +82,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_airport sorts_core gtest_main)
   target_compile_definitions(test_airport PRIVATE ${SORTS_TEST_DEFS})
 
-  file(GLOB SORTS_ROSTESTS RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
-  foreach(t ${SORTS_ROSTESTS})
-    add_rostest(${t})
-  endforeach()
+  add_rostest(test/rostest/airport_markers.test)
+  add_rostest(test/rostest/flight_sim_scripted.test)
+  add_rostest(test/rostest/flight_sim_lockstep.test)
+  add_rostest(test/rostest/screenshot.test)
 endif()

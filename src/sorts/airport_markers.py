@@ -10,7 +10,7 @@ from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 RUNWAY_WIDTH_M = 30.0
-LABEL_HEIGHT_M = 250.0
+LABEL_HEIGHT_M = 400.0
 
 COLORS = {
     "runway": ColorRGBA(0.85, 0.85, 0.85, 1.0),

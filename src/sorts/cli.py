@@ -4,6 +4,7 @@
     sorts primitives compare [--reference DIR] [--json]
     sorts airport plot --out PNG
     sorts sim bench [--aircraft N ...] [--json]
+    sorts screenshot --out PNG [--config RVIZ] [--settle S]
     sorts demo [--out DIR]
 """
 
@@ -98,6 +99,14 @@ def _cmd_sim_bench(args):
     return 0
 
 
+def _cmd_screenshot(args):
+    from sorts import screenshot
+
+    screenshot.capture(args.out, config=args.config, settle=args.settle)
+    print("wrote", args.out)
+    return 0
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="sorts", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -135,6 +144,12 @@ def build_parser():
     bench.add_argument("--seconds", type=float, default=300.0, help="sim seconds per run (default 300)")
     bench.add_argument("--json", action="store_true", help="print one JSON object")
     bench.set_defaults(func=_cmd_sim_bench)
+
+    shot = sub.add_parser("screenshot", help="render rviz headless (Xvfb) into a PNG; needs a running ROS master")
+    shot.add_argument("--out", required=True, help="PNG file to write")
+    shot.add_argument("--config", help="rviz config (default: the package's rviz/sorts.rviz)")
+    shot.add_argument("--settle", type=float, default=6.0, help="seconds to let markers arrive (default 6)")
+    shot.set_defaults(func=_cmd_screenshot)
 
     demo = sub.add_parser("demo", help="the package's main job with defaults (run by make demo)")
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")

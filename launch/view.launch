@@ -1,0 +1,10 @@
+<!-- rviz with the SoRTS layout: airport, traffic, reference paths, search tree. -->
+<launch>
+  <arg name="config" default="$(find sorts)/rviz/sorts.rviz"/>
+  <arg name="traffic_markers" default="true" doc="draw /traffic on /traffic_markers"/>
+  <arg name="separation_m" default="500.0" doc="separation rings have radius separation_m / 2"/>
+  <node if="$(arg traffic_markers)" pkg="sorts" type="traffic_markers" name="traffic_markers">
+    <param name="separation_m" value="$(arg separation_m)"/>
+  </node>
+  <node pkg="rviz" type="rviz" name="rviz" args="-d $(arg config)"/>
+</launch>
