@@ -37,7 +37,9 @@ catkin_package(
 add_library(sorts_core STATIC
   src/primitive_library.cpp
   src/airport.cpp
-  src/config_yaml.cpp)
+  src/config_yaml.cpp
+  src/reference_path.cpp
+  src/cost_map.cpp)
 target_include_directories(sorts_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(sorts_core PUBLIC yaml-cpp)
 set_target_properties(sorts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -45,7 +47,7 @@ set_target_properties(sorts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # ---- sorts._core: the core seen from Python --------------------------------------
 # Built into the devel space's Python package (for tests from the build tree)
 # and installed next to the rest of the `sorts` Python package.
-pybind11_add_module(_core src/python_bindings.cpp)
+pybind11_add_module(_core src/python_bindings.cpp src/python_bindings_maps.cpp)
 target_link_libraries(_core PRIVATE sorts_core)
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
@@ -74,6 +76,14 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_airport test/gtest/test_airport.cpp)
   target_link_libraries(test_airport sorts_core gtest_main)
   target_compile_definitions(test_airport PRIVATE ${SORTS_TEST_DEFS})
+
+  catkin_add_gtest(test_reference_path test/gtest/test_reference_path.cpp)
+  target_link_libraries(test_reference_path sorts_core gtest_main)
+  target_compile_definitions(test_reference_path PRIVATE ${SORTS_TEST_DEFS})
+
+  catkin_add_gtest(test_cost_map test/gtest/test_cost_map.cpp)
+  target_link_libraries(test_cost_map sorts_core gtest_main)
+  target_compile_definitions(test_cost_map PRIVATE ${SORTS_TEST_DEFS})
 
   file(GLOB SORTS_ROSTESTS RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
   foreach(t ${SORTS_ROSTESTS})

@@ -11,6 +11,10 @@
 
 namespace py = pybind11;
 using sorts::Airport;
+
+namespace sorts {
+void bind_maps(py::module_& m);  // reference paths and cost map: python_bindings_maps.cpp
+}  // namespace sorts
 using sorts::PrimitiveLibrary;
 
 namespace {
@@ -170,4 +174,6 @@ PYBIND11_MODULE(_core, m) {
   m.def("load_primitive_config", &sorts::load_primitive_config, py::arg("path"));
   m.def("primitive_config_from_yaml", &sorts::primitive_config_from_yaml, py::arg("text"),
         py::arg("source"));
+
+  sorts::bind_maps(m);  // reference paths, cost map
 }

@@ -18,6 +18,10 @@ import xml.etree.ElementTree as ET
 
 def suite_of(path):
     name = os.path.basename(path)
+    # catkin writes MISSING-<name>.xml (one failure) when a test binary died
+    # before writing its results, e.g. on a segfault: it counts in its suite.
+    if name.startswith("MISSING-"):
+        name = name[len("MISSING-"):]
     if name.startswith("gtest-"):
         return "gtest"
     if name.startswith("rosunit-"):

@@ -1,0 +1,211 @@
+#include "sorts/reference_path.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace sorts {
+
+namespace {
+
+constexpr const char* kHeader = "kind,runway,direction,index,x_m,y_m,z_m";
+
+std::string trim(const std::string& s) {
+  const size_t b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const size_t e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+[[noreturn]] void fail(const std::string& source, int line, const std::string& why) {
+  throw std::runtime_error(source + ":" + std::to_string(line) + ": " + why);
+}
+
+double parse_number(const std::string& field, const std::string& source, int line, const char* what) {
+  if (field.empty()) fail(source, line, std::string("empty ") + what);
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(field.c_str(), &end);
+  if (end != field.c_str() + field.size() || errno == ERANGE)
+    fail(source, line, std::string(what) + " '" + field + "' is not a number");
+  if (!std::isfinite(v)) fail(source, line, std::string(what) + " '" + field + "' is not finite");
+  return v;
+}
+
+// Squared distance from p to segment [a, b] and the segment parameter in [0, 1].
+inline double segment_distance2(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& p,
+                                double* u) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  double t = len2 > 0.0 ? (p - a).dot(ab) / len2 : 0.0;  // a zero-length segment is a point
+  t = std::clamp(t, 0.0, 1.0);
+  *u = t;
+  return (a + t * ab - p).squaredNorm();
+}
+
+void finish_path(ReferencePath& path, std::vector<double>& xyz, const std::string& source, int line) {
+  const int m = static_cast<int>(xyz.size() / 3);
+  if (m < 2) fail(source, line, "path has a single point (a path needs at least 2)");
+  path.points = Eigen::Map<const Eigen::Matrix3Xd>(xyz.data(), 3, m);
+  path.arc_length.resize(m);
+  path.arc_length(0) = 0.0;
+  for (int i = 1; i < m; ++i)
+    path.arc_length(i) = path.arc_length(i - 1) + (path.points.col(i) - path.points.col(i - 1)).norm();
+  xyz.clear();
+}
+
+}  // namespace
+
+const char* path_kind_name(PathKind kind) { return kind == PathKind::kArrival ? "arrival" : "departure"; }
+
+Eigen::Vector3d ReferencePath::at(double s) const {
+  const int m = size();
+  if (!(s > 0.0)) return points.col(0);  // also NaN
+  if (s >= length()) return points.col(m - 1);
+  // First vertex with arc length > s; the segment before it holds s.
+  const double* begin = arc_length.data();
+  const int i = static_cast<int>(std::upper_bound(begin, begin + m, s) - begin);
+  const double seg = arc_length(i) - arc_length(i - 1);
+  const double t = seg > 0.0 ? (s - arc_length(i - 1)) / seg : 0.0;
+  return points.col(i - 1) + t * (points.col(i) - points.col(i - 1));
+}
+
+PathProjection closest_point(const ReferencePath& path, const Eigen::Vector3d& p) {
+  PathProjection best;
+  double best2 = std::numeric_limits<double>::infinity();
+  for (int i = 0; i + 1 < path.size(); ++i) {
+    double u = 0.0;
+    const double d2 = segment_distance2(path.points.col(i), path.points.col(i + 1), p, &u);
+    if (d2 < best2) {
+      best2 = d2;
+      best.segment = i;
+      best.arc_length = path.arc_length(i) + u * (path.arc_length(i + 1) - path.arc_length(i));
+    }
+  }
+  best.distance = std::sqrt(best2);
+  return best;
+}
+
+double mean_closest_distance(const ReferencePath& path, const Eigen::Ref<const Eigen::Matrix3Xd>& trajectory) {
+  const int n = static_cast<int>(trajectory.cols());
+  if (n == 0) return 0.0;
+  double sum = 0.0;
+  for (int k = 0; k < n; ++k) sum += closest_point(path, trajectory.col(k)).distance;
+  return sum / n;
+}
+
+double mean_aligned_distance(const ReferencePath& path, const Eigen::Ref<const Eigen::Matrix3Xd>& trajectory) {
+  const int n = static_cast<int>(trajectory.cols());
+  if (n == 0) return 0.0;
+  double s = closest_point(path, trajectory.col(0)).arc_length;
+  double sum = 0.0;
+  for (int k = 0; k < n; ++k) {
+    if (k > 0) s += (trajectory.col(k) - trajectory.col(k - 1)).norm();
+    sum += (trajectory.col(k) - path.at(s)).norm();
+  }
+  return sum / n;
+}
+
+int ReferencePathSet::slot(PathKind kind, int runway, int direction) const {
+  if (runway < 0 || runway >= num_runways_ || direction < 0 || direction >= num_directions_) return -1;
+  return (static_cast<int>(kind) * num_runways_ + runway) * num_directions_ + direction;
+}
+
+int ReferencePathSet::index(PathKind kind, int runway, int direction) const {
+  const int s = slot(kind, runway, direction);
+  return s < 0 ? -1 : table_[static_cast<size_t>(s)];
+}
+
+const ReferencePath* ReferencePathSet::find(PathKind kind, int runway, int direction) const {
+  const int i = index(kind, runway, direction);
+  return i < 0 ? nullptr : &paths_[static_cast<size_t>(i)];
+}
+
+ReferencePathSet ReferencePathSet::load(const std::string& path, const Airport& airport) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open reference-path file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse(text.str(), path, airport);
+}
+
+ReferencePathSet ReferencePathSet::parse(const std::string& text, const std::string& source,
+                                         const Airport& airport) {
+  ReferencePathSet set;
+  set.num_runways_ = static_cast<int>(airport.runways.size());
+  set.num_directions_ = static_cast<int>(airport.entry_directions.size());
+  set.table_.assign(static_cast<size_t>(kNumPathKinds * set.num_runways_ * set.num_directions_), -1);
+
+  std::istringstream in(text);
+  std::string raw;
+  int line = 0;
+  bool header_seen = false;
+  ReferencePath current;
+  std::vector<double> xyz;  // points of the path being read
+  int current_slot = -1, next_index = 0, last_line = 0;
+
+  while (std::getline(in, raw)) {
+    ++line;
+    const std::string row = trim(raw);
+    if (row.empty() || row[0] == '#') continue;
+    if (!header_seen) {
+      if (row != kHeader) fail(source, line, "expected the header '" + std::string(kHeader) + "', found '" + row + "'");
+      header_seen = true;
+      continue;
+    }
+    std::vector<std::string> f;
+    std::stringstream fields(row);
+    for (std::string cell; std::getline(fields, cell, ',');) f.push_back(trim(cell));
+    if (row.back() == ',') f.push_back("");
+    if (f.size() != 7) fail(source, line, "expected 7 columns (" + std::string(kHeader) + "), found " + std::to_string(f.size()));
+
+    PathKind kind;
+    if (f[0] == "arrival") kind = PathKind::kArrival;
+    else if (f[0] == "departure") kind = PathKind::kDeparture;
+    else fail(source, line, "unknown kind '" + f[0] + "' (arrival or departure)");
+    const int runway = airport.runway_index(f[1]);
+    if (runway < 0) fail(source, line, "unknown runway '" + f[1] + "'");
+    const int direction = airport.entry_index(f[2]);
+    if (direction < 0) fail(source, line, "unknown direction '" + f[2] + "'");
+    const double index = parse_number(f[3], source, line, "index");
+    if (index != std::floor(index) || index < 0) fail(source, line, "index '" + f[3] + "' is not a non-negative integer");
+    const double x = parse_number(f[4], source, line, "x_m");
+    const double y = parse_number(f[5], source, line, "y_m");
+    const double z = parse_number(f[6], source, line, "z_m");
+
+    const int s = set.slot(kind, runway, direction);
+    if (s != current_slot) {  // a new path starts here
+      if (current_slot >= 0) {
+        finish_path(current, xyz, source, last_line);
+        set.table_[static_cast<size_t>(current_slot)] = set.size();
+        set.paths_.push_back(current);
+      }
+      if (set.table_[static_cast<size_t>(s)] >= 0)
+        fail(source, line, std::string("path ") + f[0] + "," + f[1] + "," + f[2] + " appears twice (its rows must be contiguous)");
+      current = ReferencePath();
+      current.kind = kind;
+      current.runway = runway;
+      current.direction = direction;
+      current_slot = s;
+      next_index = 0;
+    }
+    if (static_cast<int>(index) != next_index)
+      fail(source, line, "index " + f[3] + " out of sequence (expected " + std::to_string(next_index) + ")");
+    ++next_index;
+    xyz.insert(xyz.end(), {x, y, z});
+    last_line = line;
+  }
+  if (!header_seen) fail(source, line, "empty reference-path file (no header '" + std::string(kHeader) + "')");
+  if (current_slot < 0) fail(source, line, "no paths after the header");
+  finish_path(current, xyz, source, last_line);
+  set.table_[static_cast<size_t>(current_slot)] = set.size();
+  set.paths_.push_back(current);
+  return set;
+}
+
+}  // namespace sorts

@@ -1,0 +1,124 @@
+// Reference paths: the CSV loader, integer lookup and the distances that feed p_r.
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sorts/config_yaml.h"
+#include "sorts/reference_path.h"
+
+namespace {
+
+const std::string kSourceDir = SORTS_SOURCE_DIR;
+const sorts::Airport& kbtp() {
+  static const sorts::Airport a = sorts::load_airport(kSourceDir + "/config/airport.yaml");
+  return a;
+}
+
+// Two small paths: an L-shaped arrival from N to 08 (south along x = 0, then
+// east along y = 0), and a straight departure from 26 to W.
+const char* kFile =
+    "# test fixture\n"
+    "kind,runway,direction,index,x_m,y_m,z_m\n"
+    "arrival,08,N,0,0,1000,700\n"
+    "arrival,08,N,1,0,0,700\n"
+    "arrival,08,N,2,1000,0,700\n"
+    "\n"
+    "departure,26,W,0,0,0,400\n"
+    "departure,26,W,1,-2000,0,800\n";
+
+sorts::ReferencePathSet fixture() { return sorts::ReferencePathSet::parse(kFile, "fixture.csv", kbtp()); }
+
+std::string error_of(const std::string& text) {
+  try {
+    sorts::ReferencePathSet::parse(text, "bad.csv", kbtp());
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ReferencePath, LoadsAndLooksUpByIndices) {
+  const auto set = fixture();
+  ASSERT_EQ(set.size(), 2);
+  const int r08 = kbtp().runway_index("08"), r26 = kbtp().runway_index("26");
+  const int n = kbtp().entry_index("N"), w = kbtp().entry_index("W");
+  const sorts::ReferencePath* arr = set.find(sorts::PathKind::kArrival, r08, n);
+  ASSERT_NE(arr, nullptr);
+  EXPECT_EQ(arr->size(), 3);
+  EXPECT_DOUBLE_EQ(arr->length(), 2000.0);
+  EXPECT_EQ(set.index(sorts::PathKind::kDeparture, r26, w), 1);
+  EXPECT_EQ(set.find(sorts::PathKind::kArrival, r26, n), nullptr);
+  EXPECT_EQ(set.index(sorts::PathKind::kArrival, 7, n), -1);   // out of range is "none", not a crash
+  EXPECT_EQ(set.index(sorts::PathKind::kArrival, r08, -1), -1);
+  EXPECT_DOUBLE_EQ(set.path(1).length(), std::hypot(2000.0, 400.0));
+}
+
+TEST(ReferencePath, PointAtArcLengthIsClamped) {
+  const auto set = fixture();
+  const auto& p = *set.find(sorts::PathKind::kArrival, 0, kbtp().entry_index("N"));
+  EXPECT_TRUE(p.at(500.0).isApprox(Eigen::Vector3d(0, 500, 700)));
+  EXPECT_TRUE(p.at(1500.0).isApprox(Eigen::Vector3d(500, 0, 700)));
+  EXPECT_TRUE(p.at(-5.0).isApprox(Eigen::Vector3d(0, 1000, 700)));
+  EXPECT_TRUE(p.at(1e9).isApprox(Eigen::Vector3d(1000, 0, 700)));
+}
+
+TEST(ReferencePath, ClosestPointIsExact) {
+  const auto set = fixture();
+  const auto& p = *set.find(sorts::PathKind::kArrival, 0, kbtp().entry_index("N"));
+  // Beside the first leg, 30 m east and 40 m up: distance 50 m, arc length 1000 - 400.
+  const sorts::PathProjection a = sorts::closest_point(p, {30.0, 400.0, 740.0});
+  EXPECT_NEAR(a.distance, 50.0, 1e-9);
+  EXPECT_NEAR(a.arc_length, 600.0, 1e-9);
+  EXPECT_EQ(a.segment, 0);
+  // Inside the corner: equidistant from both legs.
+  EXPECT_NEAR(sorts::distance_to_path(p, {100.0, 100.0, 700.0}), 100.0, 1e-9);
+  // Beyond the end: distance to the end point.
+  EXPECT_NEAR(sorts::distance_to_path(p, {1300.0, 400.0, 700.0}), 500.0, 1e-9);
+}
+
+TEST(ReferencePath, MeanDistancesOfATrajectory) {
+  const auto set = fixture();
+  const auto& p = *set.find(sorts::PathKind::kArrival, 0, kbtp().entry_index("N"));
+  // 20 samples flying the first leg southbound, 10 m east of it, 50 m apart.
+  Eigen::Matrix3Xd south(3, 20), north(3, 20);
+  for (int k = 0; k < 20; ++k) {
+    south.col(k) = Eigen::Vector3d(10.0, 990.0 - 50.0 * k, 700.0);
+    north.col(k) = Eigen::Vector3d(10.0, 10.0 + 50.0 * k, 700.0);
+  }
+  EXPECT_NEAR(sorts::mean_closest_distance(p, south), 10.0, 1e-9);
+  EXPECT_NEAR(sorts::mean_aligned_distance(p, south), 10.0, 1e-9);  // in step with the path
+  // Flying it backwards: every sample is still 10 m from the path, but walked
+  // in step the path runs away from the samples.
+  EXPECT_NEAR(sorts::mean_closest_distance(p, north), 10.0, 1e-9);
+  EXPECT_GT(sorts::mean_aligned_distance(p, north), 400.0);
+  EXPECT_EQ(sorts::mean_closest_distance(p, Eigen::Matrix3Xd(3, 0)), 0.0);
+}
+
+TEST(ReferencePath, MalformedFilesNameFileAndLine) {
+  const std::string h = "kind,runway,direction,index,x_m,y_m,z_m\n";
+  EXPECT_EQ(error_of(""), "bad.csv:0: empty reference-path file (no header 'kind,runway,direction,index,x_m,y_m,z_m')");
+  EXPECT_NE(error_of("kind,x\n").find("bad.csv:1: expected the header"), std::string::npos);
+  EXPECT_NE(error_of(h).find("no paths"), std::string::npos);
+  EXPECT_NE(error_of(h + "arrival,08,N,0,1,2\n").find("bad.csv:2: expected 7 columns"), std::string::npos);
+  EXPECT_NE(error_of(h + "arrival,08,N,0,1,2,3,\n").find("bad.csv:2: expected 7 columns"), std::string::npos);
+  EXPECT_NE(error_of(h + "landing,08,N,0,1,2,3\n").find("bad.csv:2: unknown kind"), std::string::npos);
+  EXPECT_NE(error_of(h + "arrival,17,N,0,1,2,3\n").find("bad.csv:2: unknown runway '17'"), std::string::npos);
+  EXPECT_NE(error_of(h + "arrival,08,NNE,0,1,2,3\n").find("bad.csv:2: unknown direction"), std::string::npos);
+  EXPECT_NE(error_of(h + "arrival,08,N,0,1,2,3\narrival,08,N,1,x,2,3\n").find("bad.csv:3: x_m 'x' is not a number"),
+            std::string::npos);
+  EXPECT_NE(error_of(h + "arrival,08,N,0,1,2,nan\n").find("bad.csv:2: z_m 'nan' is not finite"), std::string::npos);
+  EXPECT_NE(error_of(h + "arrival,08,N,0,1,2,3\narrival,08,N,2,1,2,3\n").find("bad.csv:3: index 2 out of sequence"),
+            std::string::npos);
+  EXPECT_NE(error_of(h + "arrival,08,N,0,1,2,3\narrival,08,N,1.5,1,2,3\n").find("bad.csv:3: index '1.5'"),
+            std::string::npos);
+  EXPECT_NE(error_of(h + "arrival,08,N,0,1,2,3\n").find("bad.csv:2: path has a single point"), std::string::npos);
+  EXPECT_NE(error_of(h + "arrival,08,N,0,1,2,3\narrival,08,N,1,1,2,3\ndeparture,08,N,0,1,2,3\ndeparture,08,N,1,1,2,3\n"
+                         "arrival,08,N,0,1,2,3\n")
+                .find("bad.csv:6: path arrival,08,N appears twice"),
+            std::string::npos);
+  EXPECT_THROW(sorts::ReferencePathSet::load("/nonexistent/paths.csv", kbtp()), std::runtime_error);
+}
