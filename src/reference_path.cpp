@@ -51,15 +51,82 @@ inline double segment_distance2(const Eigen::Vector3d& a, const Eigen::Vector3d&
 void finish_path(ReferencePath& path, std::vector<double>& xyz, const std::string& source, int line) {
   const int m = static_cast<int>(xyz.size() / 3);
   if (m < 2) fail(source, line, "path has a single point (a path needs at least 2)");
-  path.points = Eigen::Map<const Eigen::Matrix3Xd>(xyz.data(), 3, m);
-  path.arc_length.resize(m);
-  path.arc_length(0) = 0.0;
-  for (int i = 1; i < m; ++i)
-    path.arc_length(i) = path.arc_length(i - 1) + (path.points.col(i) - path.points.col(i - 1)).norm();
+  path = ReferencePath::from_points(path.kind, path.runway, path.direction,
+                                    Eigen::Map<const Eigen::Matrix3Xd>(xyz.data(), 3, m));
   xyz.clear();
 }
 
+// Trajectory samples seen through one interface: columns of a 3 x N matrix,
+// or row `row` of the planner's x / y / z successor arrays.
+struct MatrixSamples {
+  const Eigen::Ref<const Eigen::Matrix3Xd>& m;
+  int size() const { return static_cast<int>(m.cols()); }
+  Eigen::Vector3d operator()(int k) const { return m.col(k); }
+};
+struct SuccessorSamples {
+  const SuccessorTrajectories& s;
+  int row;
+  int size() const { return static_cast<int>(s.x.cols()); }
+  Eigen::Vector3d operator()(int k) const { return {s.x(row, k), s.y(row, k), s.z(row, k)}; }
+};
+
+template <class Samples>
+double mean_closest(const ReferencePath& path, const Samples& traj) {
+  const int n = traj.size();
+  if (n == 0) return 0.0;
+  double sum = 0.0;
+  for (int k = 0; k < n; ++k) sum += closest_point(path, traj(k)).distance;
+  return sum / n;
+}
+
+template <class Samples>
+double mean_aligned(const ReferencePath& path, const Samples& traj) {
+  const int n = traj.size();
+  if (n == 0) return 0.0;
+  Eigen::Vector3d prev = traj(0);
+  double s = closest_point(path, prev).arc_length;
+  double sum = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d p = traj(k);
+    s += (p - prev).norm();
+    sum += (p - path.at(s)).norm();
+    prev = p;
+  }
+  return sum / n;
+}
+
+void check_rows(const SuccessorTrajectories& s, int row) {
+  if (row < 0 || row >= s.x.rows()) throw std::out_of_range("successor row " + std::to_string(row) + " out of range");
+}
+
 }  // namespace
+
+ReferencePath ReferencePath::from_points(PathKind kind, int runway, int direction, const Eigen::Matrix3Xd& pts) {
+  const int m = static_cast<int>(pts.cols());
+  if (m < 2) throw std::invalid_argument("a reference path needs at least 2 points");
+  ReferencePath path;
+  path.kind = kind;
+  path.runway = runway;
+  path.direction = direction;
+  path.points = pts;
+  path.arc_length.resize(m);
+  path.arc_length(0) = 0.0;
+  for (int i = 1; i < m; ++i)
+    path.arc_length(i) = path.arc_length(i - 1) + (pts.col(i) - pts.col(i - 1)).norm();
+  const int segments = m - 1;
+  const int chunks = (segments + kChunk - 1) / kChunk;
+  path.chunk_centre.resize(3, chunks);
+  path.chunk_radius.resize(chunks);
+  for (int c = 0; c < chunks; ++c) {
+    const int first = c * kChunk, last = std::min(first + kChunk, segments);  // vertices first..last
+    const Eigen::Vector3d centre = pts.middleCols(first, last - first + 1).rowwise().mean();
+    double r = 0.0;
+    for (int i = first; i <= last; ++i) r = std::max(r, (pts.col(i) - centre).norm());
+    path.chunk_centre.col(c) = centre;
+    path.chunk_radius(c) = r;
+  }
+  return path;
+}
 
 const char* path_kind_name(PathKind kind) { return kind == PathKind::kArrival ? "arrival" : "departure"; }
 
@@ -76,39 +143,71 @@ Eigen::Vector3d ReferencePath::at(double s) const {
 }
 
 PathProjection closest_point(const ReferencePath& path, const Eigen::Vector3d& p) {
+  const int segments = path.size() - 1;
+  const int chunks = static_cast<int>(path.chunk_radius.size());
   PathProjection best;
   double best2 = std::numeric_limits<double>::infinity();
-  for (int i = 0; i + 1 < path.size(); ++i) {
-    double u = 0.0;
-    const double d2 = segment_distance2(path.points.col(i), path.points.col(i + 1), p, &u);
-    if (d2 < best2) {
-      best2 = d2;
-      best.segment = i;
-      best.arc_length = path.arc_length(i) + u * (path.arc_length(i + 1) - path.arc_length(i));
+  auto scan = [&](int c) {
+    const int first = c * ReferencePath::kChunk, last = std::min(first + ReferencePath::kChunk, segments);
+    for (int i = first; i < last; ++i) {
+      double u = 0.0;
+      const double d2 = segment_distance2(path.points.col(i), path.points.col(i + 1), p, &u);
+      if (d2 < best2 || (d2 == best2 && i < best.segment)) {
+        best2 = d2;
+        best.segment = i;
+        best.arc_length = path.arc_length(i) + u * (path.arc_length(i + 1) - path.arc_length(i));
+      }
     }
+  };
+  // Seed with the chunk whose sphere is nearest, then visit only chunks whose
+  // sphere could still hold something at least as close.
+  int seed = 0;
+  double seed_bound = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < chunks; ++c) {
+    const double bound = (p - path.chunk_centre.col(c)).norm() - path.chunk_radius(c);
+    if (bound < seed_bound) {
+      seed_bound = bound;
+      seed = c;
+    }
+  }
+  scan(seed);
+  for (int c = 0; c < chunks; ++c) {
+    if (c == seed) continue;
+    const double bound = (p - path.chunk_centre.col(c)).norm() - path.chunk_radius(c);
+    if (bound <= 0.0 || bound * bound <= best2) scan(c);
   }
   best.distance = std::sqrt(best2);
   return best;
 }
 
 double mean_closest_distance(const ReferencePath& path, const Eigen::Ref<const Eigen::Matrix3Xd>& trajectory) {
-  const int n = static_cast<int>(trajectory.cols());
-  if (n == 0) return 0.0;
-  double sum = 0.0;
-  for (int k = 0; k < n; ++k) sum += closest_point(path, trajectory.col(k)).distance;
-  return sum / n;
+  return mean_closest(path, MatrixSamples{trajectory});
 }
 
 double mean_aligned_distance(const ReferencePath& path, const Eigen::Ref<const Eigen::Matrix3Xd>& trajectory) {
-  const int n = static_cast<int>(trajectory.cols());
-  if (n == 0) return 0.0;
-  double s = closest_point(path, trajectory.col(0)).arc_length;
-  double sum = 0.0;
-  for (int k = 0; k < n; ++k) {
-    if (k > 0) s += (trajectory.col(k) - trajectory.col(k - 1)).norm();
-    sum += (trajectory.col(k) - path.at(s)).norm();
-  }
-  return sum / n;
+  return mean_aligned(path, MatrixSamples{trajectory});
+}
+
+double mean_closest_distance(const ReferencePath& path, const SuccessorTrajectories& successors, int row) {
+  check_rows(successors, row);
+  return mean_closest(path, SuccessorSamples{successors, row});
+}
+
+double mean_aligned_distance(const ReferencePath& path, const SuccessorTrajectories& successors, int row) {
+  check_rows(successors, row);
+  return mean_aligned(path, SuccessorSamples{successors, row});
+}
+
+void mean_closest_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out) {
+  const int rows = static_cast<int>(successors.x.rows());
+  if (out.size() != rows) out.resize(rows);
+  for (int r = 0; r < rows; ++r) out(r) = mean_closest(path, SuccessorSamples{successors, r});
+}
+
+void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out) {
+  const int rows = static_cast<int>(successors.x.rows());
+  if (out.size() != rows) out.resize(rows);
+  for (int r = 0; r < rows; ++r) out(r) = mean_aligned(path, SuccessorSamples{successors, r});
 }
 
 int ReferencePathSet::slot(PathKind kind, int runway, int direction) const {

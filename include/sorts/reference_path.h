@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "sorts/airport.h"
+#include "sorts/primitive_library.h"
 
 namespace sorts {
 
@@ -20,13 +21,23 @@ enum class PathKind : int { kArrival = 0, kDeparture = 1 };
 constexpr int kNumPathKinds = 2;
 const char* path_kind_name(PathKind kind);  // "arrival" / "departure"
 
-// A polyline in the map frame, with its cumulative 3D arc length.
+// A polyline in the map frame, with its cumulative 3D arc length and
+// bounding spheres of runs of kChunk segments, which let closest_point skip
+// most of a long path exactly (a chunk whose sphere is farther than the best
+// distance so far cannot hold the closest point).
 struct ReferencePath {
+  static constexpr int kChunk = 16;  // segments per bounding sphere
+
   PathKind kind = PathKind::kArrival;
   int runway = -1;     // index into Airport::runways
   int direction = -1;  // index into Airport::entry_directions
   Eigen::Matrix3Xd points;      // 3 x M, [m], z MSL; M >= 2
   Eigen::VectorXd arc_length;   // M, [m], arc_length(0) = 0, non-decreasing
+  Eigen::Matrix3Xd chunk_centre;  // centre of chunk c (segments [c * kChunk, (c + 1) * kChunk))
+  Eigen::VectorXd chunk_radius;   // radius holding all of the chunk's vertices
+
+  // Builds from points (3 x M, M >= 2): fills arc_length and the chunk spheres.
+  static ReferencePath from_points(PathKind kind, int runway, int direction, const Eigen::Matrix3Xd& points);
 
   int size() const { return static_cast<int>(points.cols()); }
   double length() const { return arc_length(arc_length.size() - 1); }
@@ -41,8 +52,9 @@ struct PathProjection {
   int segment = 0;          // the closest point lies on segment [segment, segment + 1]
 };
 
-// Closest point of the polyline to p (exact point-to-segment, 3D). Linear in
-// the number of segments; no allocation.
+// Closest point of the polyline to p (exact point-to-segment, 3D; the first
+// of equally close segments). Chunks are pruned by their bounding spheres, so
+// only the segments near p are tested; no allocation.
 PathProjection closest_point(const ReferencePath& path, const Eigen::Vector3d& p);
 inline double distance_to_path(const ReferencePath& path, const Eigen::Vector3d& p) {
   return closest_point(path, p).distance;
@@ -61,6 +73,15 @@ double mean_closest_distance(const ReferencePath& path, const Eigen::Ref<const E
 // also penalises flying the path backwards; it is the resolution-free form of
 // comparing index by index with a path sampled at the trajectory's speed.
 double mean_aligned_distance(const ReferencePath& path, const Eigen::Ref<const Eigen::Matrix3Xd>& trajectory);
+
+// The same two distances for primitive `row` of placed successors (the
+// planner's layout: one row per primitive in x, y, z), without copying it
+// into a 3 x N matrix; and for every row at once into `out` (resized only
+// when its size differs from the number of primitives).
+double mean_closest_distance(const ReferencePath& path, const SuccessorTrajectories& successors, int row);
+double mean_aligned_distance(const ReferencePath& path, const SuccessorTrajectories& successors, int row);
+void mean_closest_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out);
+void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out);
 
 // All paths of a file, looked up by integer (kind, runway, direction):
 // names are resolved to the airport's indices once, at load time.

@@ -1,5 +1,7 @@
 // Reference paths: the CSV loader, integer lookup and the distances that feed p_r.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -121,4 +123,68 @@ TEST(ReferencePath, MalformedFilesNameFileAndLine) {
                 .find("bad.csv:6: path arrival,08,N appears twice"),
             std::string::npos);
   EXPECT_THROW(sorts::ReferencePathSet::load("/nonexistent/paths.csv", kbtp()), std::runtime_error);
+}
+
+namespace {
+// Closest-point distance by testing every segment: what the pruned search must equal.
+double brute_force_distance(const sorts::ReferencePath& path, const Eigen::Vector3d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::Vector3d a = path.points.col(i), ab = path.points.col(i + 1) - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * ab - p).norm());
+  }
+  return best;
+}
+
+// A long wiggly path that crosses itself: 400 points on a figure of eight.
+sorts::ReferencePath figure_eight() {
+  Eigen::Matrix3Xd pts(3, 400);
+  for (int i = 0; i < 400; ++i) {
+    const double t = 2.0 * 3.14159265358979 * i / 399.0;
+    pts.col(i) = Eigen::Vector3d(5000.0 * std::sin(t), 3000.0 * std::sin(2.0 * t), 700.0 + 100.0 * std::cos(3.0 * t));
+  }
+  return sorts::ReferencePath::from_points(sorts::PathKind::kArrival, 0, 0, pts);
+}
+}  // namespace
+
+TEST(ReferencePath, PrunedSearchEqualsBruteForce) {
+  const sorts::ReferencePath path = figure_eight();
+  EXPECT_EQ(path.chunk_radius.size(), (399 + sorts::ReferencePath::kChunk - 1) / sorts::ReferencePath::kChunk);
+  unsigned state = 12345;
+  auto uniform = [&state](double lo, double hi) {
+    state = state * 1103515245u + 12345u;
+    return lo + (hi - lo) * ((state >> 8) & 0xffff) / 65535.0;
+  };
+  for (int n = 0; n < 2000; ++n) {
+    const Eigen::Vector3d p(uniform(-8000, 8000), uniform(-6000, 6000), uniform(0, 1500));
+    const sorts::PathProjection proj = sorts::closest_point(path, p);
+    ASSERT_NEAR(proj.distance, brute_force_distance(path, p), 1e-9) << p.transpose();
+    // The reported arc length is where the closest point is.
+    ASSERT_NEAR((path.at(proj.arc_length) - p).norm(), proj.distance, 1e-6);
+  }
+}
+
+TEST(ReferencePath, SuccessorRowsGiveTheSameDistances) {
+  const sorts::ReferencePath path = figure_eight();
+  const sorts::PrimitiveLibrary lib(sorts::load_primitive_config(kSourceDir + "/config/primitives.yaml"));
+  sorts::Pose pose;
+  pose.position = path.points.col(50);
+  pose.heading = std::atan2(path.points(1, 51) - path.points(1, 50), path.points(0, 51) - path.points(0, 50));
+  sorts::SuccessorTrajectories fan;
+  lib.place_all(pose, fan);
+  Eigen::VectorXd closest, aligned;
+  sorts::mean_closest_distances(path, fan, closest);
+  sorts::mean_aligned_distances(path, fan, aligned);
+  ASSERT_EQ(closest.size(), lib.size());
+  for (int id = 0; id < lib.size(); id += 7) {
+    const Eigen::Matrix3Xd traj = lib.place(id, pose);
+    EXPECT_NEAR(closest(id), sorts::mean_closest_distance(path, traj), 1e-9);
+    EXPECT_NEAR(aligned(id), sorts::mean_aligned_distance(path, traj), 1e-9);
+    EXPECT_DOUBLE_EQ(sorts::mean_closest_distance(path, fan, id), closest(id));
+    EXPECT_DOUBLE_EQ(sorts::mean_aligned_distance(path, fan, id), aligned(id));
+  }
+  // Some primitive follows the path closely from a point on it.
+  EXPECT_LT(closest.minCoeff(), 50.0);
+  EXPECT_THROW(sorts::mean_closest_distance(path, fan, lib.size()), std::out_of_range);
 }
