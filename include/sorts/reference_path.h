@@ -64,6 +64,8 @@ inline double distance_to_path(const ReferencePath& path, const Eigen::Vector3d&
 // placed 20-sample primitive) of each sample's closest-point distance to the
 // path [m]. This is what feeds p_r: it measures how far the motion strays
 // from the path, whatever the speed along it. 0 for an empty trajectory.
+// (Pass a Matrix3Xd, a fixed-size Matrix<double, 3, N> or a column block of
+// one: other layouts make Eigen::Ref copy into a temporary, which allocates.)
 double mean_closest_distance(const ReferencePath& path, const Eigen::Ref<const Eigen::Matrix3Xd>& trajectory);
 
 // Mean distance [m] between the trajectory and the path *walked in step*:

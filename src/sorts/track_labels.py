@@ -5,8 +5,9 @@ A ``Track`` (``sorts.trajair``) is labelled from its geometry alone, with the
 airport model's own definitions loosened for ADS-B noise:
 
 * **arrival**: the track ends low (below ``ARRIVAL_END_AGL_M``) within
-  ``ARRIVAL_END_RANGE_M`` of a runway threshold, and one of its last samples
-  lies in a loosened goal region of that runway (``airport.goal`` with the
+  ``ARRIVAL_END_RANGE_M`` of a runway threshold, and one of its samples of
+  the last ``ARRIVAL_TAIL_S`` of flight (up to when it was last above
+  ``AIRBORNE_AGL_M``) or after lies in a loosened goal region of that runway (``airport.goal`` with the
   along-track range stretched over the runway itself, the cross-track limit
   and the heading tolerance widened), flying its landing direction;
 * **departure**: the track starts low (below ``DEPARTURE_START_AGL_M``) over
@@ -32,7 +33,8 @@ import numpy as np
 DIRECTION_RADIUS_M = 5000.0
 ARRIVAL_END_AGL_M = 300.0
 ARRIVAL_END_RANGE_M = 3500.0
-ARRIVAL_TAIL_S = 120.0          # look for the goal region in the track's last two minutes
+ARRIVAL_TAIL_S = 120.0          # look for the goal region in the last two minutes of flight
+AIRBORNE_AGL_M = 30.0           # above this an aircraft is flying (roll-out and taxi are below)
 GOAL_CROSS_FACTOR = 2.0         # loosened goal region: cross-track limit x this
 GOAL_HEADING_TOL_RAD = math.radians(45.0)
 DEPARTURE_START_AGL_M = 300.0
@@ -120,7 +122,12 @@ def _arrival_runway(airport, track):
     if agl_end > ARRIVAL_END_AGL_M:
         return None
     g = airport.goal
-    tail = np.nonzero(t >= t[-1] - ARRIVAL_TAIL_S)[0]
+    # The last two minutes before the track was last airborne, and all after:
+    # a long roll-out or taxi at the end does not hide the final approach.
+    airborne = np.nonzero(xyz[:, 2] - airport.field_elevation > AIRBORNE_AGL_M)[0]
+    t_air = t[airborne[-1]] if len(airborne) else t[-1]
+    tail = np.nonzero(t >= t_air - ARRIVAL_TAIL_S)[0]
+    best, best_index = None, -1  # the runway whose loosened goal the track was in last
     for r, rwy in enumerate(airport.runways):
         if np.hypot(*(xyz[-1, :2] - np.asarray(rwy.threshold))) > ARRIVAL_END_RANGE_M:
             continue
@@ -128,11 +135,14 @@ def _arrival_runway(airport, track):
         agl = xyz[tail, 2] - airport.field_elevation
         inside = ((along >= -rwy.length) & (along <= g.along_max) & (cross <= GOAL_CROSS_FACTOR * g.cross_max)
                   & (agl >= g.agl_min) & (agl <= g.agl_max))
-        for k in np.nonzero(inside)[0]:
+        for k in np.nonzero(inside)[0][::-1]:
+            if tail[k] <= best_index:
+                break
             h = heading_between(xyz, tail[k], forward=False)
             if math.isfinite(h) and abs(float(wrap(h - rwy.landing_heading))) <= GOAL_HEADING_TOL_RAD:
-                return r
-    return None
+                best, best_index = r, tail[k]
+                break
+    return best
 
 
 def _departure_runway(airport, track):

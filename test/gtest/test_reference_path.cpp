@@ -1,6 +1,7 @@
 // Reference paths: the CSV loader, integer lookup and the distances that feed p_r.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -57,6 +58,25 @@ TEST(ReferencePath, LoadsAndLooksUpByIndices) {
   EXPECT_EQ(set.index(sorts::PathKind::kArrival, 7, n), -1);   // out of range is "none", not a crash
   EXPECT_EQ(set.index(sorts::PathKind::kArrival, r08, -1), -1);
   EXPECT_DOUBLE_EQ(set.path(1).length(), std::hypot(2000.0, 400.0));
+}
+
+TEST(ReferencePath, LoadsAFileWrittenByTheTest) {
+  const std::string path = ::testing::TempDir() + "sorts_reference_paths_fixture.csv";
+  {
+    std::ofstream out(path);
+    out << kFile;
+  }
+  const auto set = sorts::ReferencePathSet::load(path, kbtp());
+  EXPECT_EQ(set.size(), 2);
+  EXPECT_EQ(set.path(0).kind, sorts::PathKind::kArrival);
+  EXPECT_EQ(set.path(1).points.col(1), Eigen::Vector3d(-2000.0, 0.0, 800.0));
+  std::ofstream(path, std::ios::app) << "departure,26,W,2,-3000,0,bad\n";
+  try {
+    sorts::ReferencePathSet::load(path, kbtp());
+    FAIL() << "no error for a malformed row";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), path + ":9: z_m 'bad' is not a number");
+  }
 }
 
 TEST(ReferencePath, PointAtArcLengthIsClamped) {

@@ -54,6 +54,20 @@ def test_time_reversed_arrival_is_a_departure_the_other_way(kbtp):
     assert track_labels.label_track(kbtp, back).key() == ("departure", "26", "N")
 
 
+def test_a_long_taxi_after_landing_keeps_it_an_arrival(kbtp):
+    r26 = kbtp.runway_index("26")
+    tr = synthetic_traffic.fly(synthetic_traffic.arrival_waypoints(kbtp, r26, kbtp.entry_index("SW")), 1,
+                               np.random.default_rng(4), noise_m=2.0)
+    # Five minutes at 5 m/s off the runway to the north, on the ground.
+    end = tr.xyz[-1]
+    taxi = end + np.outer(np.arange(1, 301) * 5.0, [0.3, 1.0, 0.0]) / np.hypot(0.3, 1.0)
+    taxi[:, 2] = kbtp.field_elevation
+    n = len(taxi)
+    longer = trajair.Track(1, np.concatenate([tr.t, tr.t[-1] + 1 + np.arange(n)]), np.vstack([tr.xyz, taxi]),
+                           np.vstack([tr.wind, np.tile(tr.wind[-1], (n, 1))]))
+    assert track_labels.label_track(kbtp, longer).key() == ("arrival", "26", "SW")
+
+
 def test_tracks_that_do_neither_are_other(kbtp):
     rng = np.random.default_rng(2)
     level = synthetic_traffic.fly([(-8000.0, 0.0, 900.0), (8000.0, 0.0, 900.0)], 1, rng)
