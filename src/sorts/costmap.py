@@ -230,7 +230,7 @@ def show(cm, out_dir, airport=None):
                     cm.band_edges_agl[band], cm.band_edges_agl[band + 1], names[sector], wind), fontsize=9)
             fig.colorbar(im, ax=list(axes[0]), shrink=0.8, label="cost-map value")
             path = os.path.join(out_dir, "band%d_heading%d.png" % (band, sector))
-            fig.savefig(path, dpi=80)
+            fig.savefig(path, dpi=80, bbox_inches="tight")
             plt.close(fig)
             written.append(path)
     return written

@@ -34,6 +34,7 @@ SMOOTH_SIGMA_M = 100.0        # Gaussian smoothing along the path
 MAX_TRACKS_PER_GROUP = 200    # reservoir kept per group while reading a folder
 MAX_CANDIDATES = 40           # medoid candidates (and references) per group
 MEDOID_POINTS = 100           # points per track in the medoid distances
+MEDOID_SPACING_M = 10.0       # vertex spacing of the tracks they are measured against
 
 KINDS = (track_labels.ARRIVAL, track_labels.DEPARTURE)
 
@@ -116,21 +117,27 @@ def track_distance(a, b):
     return 0.5 * (closest_distances(a, b).mean() + closest_distances(b, a).mean())
 
 
-def medoid(tracks, rng=None, max_candidates=MAX_CANDIDATES, points=MEDOID_POINTS):
-    """Index of the track with the least mean distance to the others. Large
-    groups are subsampled: at most ``max_candidates`` candidates, each
-    compared with at most as many references, each track thinned to
-    ``points`` vertices (the distances are to the full-resolution polylines)."""
+def medoid(tracks, rng=None, max_candidates=MAX_CANDIDATES, points=MEDOID_POINTS, spacing=MEDOID_SPACING_M):
+    """Index of the track with the least mean symmetric closest-point distance
+    to the others. Large groups are subsampled: at most ``max_candidates``
+    candidates, each compared with at most as many references. For speed the
+    distances go from each track thinned to ``points`` vertices to the other
+    track's vertices resampled every ``spacing`` m (a k-d tree query; it
+    overestimates the distance to the polyline by at most spacing / 2)."""
+    from scipy.spatial import cKDTree
+
     n = len(tracks)
     if n <= 2:
         return 0
     rng = rng if rng is not None else np.random.default_rng(0)
     cand = np.arange(n) if n <= max_candidates else np.sort(rng.choice(n, max_candidates, replace=False))
     refs = cand if n <= max_candidates else np.sort(rng.choice(n, max_candidates, replace=False))
-    thin = {i: _thin(tracks[i], points) for i in set(cand) | set(refs)}
+    used = sorted(set(cand.tolist()) | set(refs.tolist()))
+    thin = {i: _thin(tracks[i], points) for i in used}
+    trees = {i: cKDTree(resample(tracks[i], spacing)) for i in used}
     cost = []
     for i in cand:
-        d = [0.5 * (closest_distances(thin[i], tracks[j]).mean() + closest_distances(thin[j], tracks[i]).mean())
+        d = [0.5 * (trees[j].query(thin[i])[0].mean() + trees[i].query(thin[j])[0].mean())
              for j in refs if j != i]
         cost.append(np.mean(d))
     return int(cand[int(np.argmin(cost))])
