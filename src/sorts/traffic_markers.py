@@ -36,7 +36,7 @@ def _ring(radius, n=48):
 
 
 class TrafficMarkers:
-    def __init__(self, separation=500.0, trail_seconds=120.0, size=450.0):
+    def __init__(self, separation=500.0, trail_seconds=120.0, size=600.0):
         self.separation = separation
         self.trail_seconds = trail_seconds
         self.size = size

@@ -58,7 +58,8 @@ class Screenshot(unittest.TestCase):
         self.assertGreater(px_per_m, 0.01)
 
         # The scripted aircraft (orange) relative to the 08 goal region.
-        orange = view & (r > 170) & (g > 80) & (g < 190) & (b < 90) & (r > g + 50)
+        # Orange, including its anti-aliased and translucent (ring) shades.
+        orange = view & (r > 70) & (r > 1.3 * g) & (g > 1.4 * b)
         self.assertGreater(orange.sum(), 20, "no aircraft pixels in %s" % OUT)
         ys, xs = np.nonzero(orange)
         ac = [a for a in traffic.aircraft if a.id == 3][0]
