@@ -56,3 +56,34 @@ def plot_airport(airport, library, path):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def plot_scene(airport, scene, path):
+    """The tracks of one TrajAir scene over the runway and the pattern (plan
+    view), and their altitude against time."""
+    fig, (ax, az) = plt.subplots(1, 2, figsize=(14, 7), gridspec_kw={"width_ratios": [1.1, 1]})
+    _draw_airport(ax, airport)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (ident, tr) in enumerate(sorted(scene.tracks.items())):
+        c = colors[k % len(colors)]
+        km = tr.xyz / 1e3
+        ax.plot(km[:, 0], km[:, 1], color=c, lw=1.2, label="aircraft %d" % ident)
+        ax.plot(km[0, 0], km[0, 1], "o", color=c, ms=5)
+        ax.plot(km[-1, 0], km[-1, 1], "s", color=c, ms=5)
+        az.plot(tr.t, tr.xyz[:, 2], color=c, lw=1.2, label="aircraft %d" % ident)
+    wind = next(iter(scene.tracks.values())).wind[0] if scene.tracks else np.zeros(2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [km] (along runway 08 -> 26)")
+    ax.set_ylabel("y [km] (left of runway 08, ~north)")
+    ax.set_title("%s: %d aircraft (o start, [] end), wind towards (%.1f, %.1f) m/s"
+                 % (scene.name, len(scene.tracks), wind[0], wind[1]), fontsize=10)
+    ax.legend(loc="lower left", fontsize=7)
+    ax.grid(alpha=0.3)
+    az.axhline(airport.field_elevation, color="k", lw=1)
+    az.axhline(airport.pattern_altitude_msl(), color="orange", lw=1, ls="--")
+    az.set_xlabel("time [s]")
+    az.set_ylabel("altitude MSL [m] (black: field, orange: pattern)")
+    az.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
