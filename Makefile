@@ -13,7 +13,7 @@ RUN_ENV := source $(ROOT)/install/setup.bash && export PATH=$(ROOT)/.venv/bin:$$
 COLCON_ARGS := --base-paths . --merge-install --event-handlers console_cohesion- summary- \
 	--cmake-args -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON
 
-.PHONY: setup build test test-gtest test-pytest test-rostest demo clean
+.PHONY: setup build test test-gtest test-pytest test-rostest demo data clean
 
 setup:
 	@tools/setup.sh
@@ -33,6 +33,10 @@ test-gtest test-pytest test-rostest: build
 
 demo: build
 	@$(RUN_ENV) && sorts demo --out out/demo
+
+# Generated TrajAir-format traffic (see README, "Traffic generator").
+data: build
+	@$(RUN_ENV) && sorts data generate --out data/generated --scenes 1000 --seed 1
 
 clean:
 	rm -rf build install log out

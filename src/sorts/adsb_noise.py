@@ -69,4 +69,5 @@ def observe(t, xyz, rng, config):
     out[:, :2] += horizontal_error(rng, n, sigma, config.correlation_s)
     out[:, 2] = quantise_altitude(out[:, 2], rng, config.altitude_jitter_m)
     keep = kept_samples(rng, n, config)
-    return np.asarray(t)[keep], out[keep]
+    # Centimetres are far below the receiver's resolution; rounding keeps the files short.
+    return np.asarray(t)[keep], np.round(out[keep], 2)

@@ -213,6 +213,20 @@ class ArrivalBuilder:
             return [], None
         raise ValueError("unknown arrival route %r" % route_type)
 
+    def inbound_legs(self, spawn_xy, first_target):
+        """Many pilots head for the field first and only set up for their entry
+        a few kilometres out, which bends the inbound track (as in the real
+        tracks); the others fly direct to their entry point."""
+        if self.rng.random() >= 0.5:
+            return []
+        centre = np.asarray(self.airport.reference_point, dtype=float)
+        out = np.asarray(spawn_xy, dtype=float) - centre
+        turn_radius = self.rng.uniform(3000.0, 6500.0)
+        if np.linalg.norm(np.asarray(first_target) - centre) > turn_radius - 500.0:
+            return []
+        point = centre + turn_radius * out / np.linalg.norm(out)
+        return [Leg("en_route", (float(point[0]), float(point[1])), self.pattern_alt, self.p.cruise_speed)]
+
     def build(self, spawn_xy, route_type, start_alt, extension=0.0, orbit=False, go_around=False):
         """The full route; the aircraft starts at ``spawn_xy`` heading for its first leg."""
         p = self.p
@@ -231,6 +245,7 @@ class ArrivalBuilder:
             final = legs[-1]
             legs[-1] = dataclasses.replace(final, target=self.f.to_map(-self.rng.uniform(150.0, 600.0), 0.0))
             legs += self.go_around_legs() + self.pattern_legs(self.f.length, extension)
+        legs = self.inbound_legs(spawn_xy, legs[0].target) + legs
         first = legs[0].target
         heading = math.atan2(first[1] - spawn_xy[1], first[0] - spawn_xy[0])
         td = self.f.to_map(TOUCHDOWN_BEYOND_THRESHOLD, 0.0)

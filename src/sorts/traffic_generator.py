@@ -27,6 +27,8 @@ from sorts.separation import SeparationRule, first_conflict
 # Phases where a pilot sequences behind traffic by stretching the pattern.
 PATTERN_PHASES = {"entry", "crossing", "teardrop", "crosswind", "downwind", "orbit", "base", "final"}
 SPLITS = ("train", "val", "test")
+# Arrival routes with a downwind leg to stretch (the others can only wait).
+DOWNWIND_ROUTES = {"entry_45", "direct_downwind", "midfield_crossing", "teardrop", "crosswind_entry"}
 
 
 @dataclasses.dataclass
@@ -92,7 +94,7 @@ class GeneratedScene:
 
     def labels(self):
         return {"name": self.name, "index": self.index, "split": self.split,
-                "wind": [round(self.wind[0], 3), round(self.wind[1], 3)], "runway": self.runway,
+                "wind": [self.wind[0], self.wind[1]], "runway": self.runway,
                 "close": self.close, "dropped_aircraft": self.dropped,
                 "aircraft": [a.labels() for a in self.aircraft]}
 
@@ -107,7 +109,8 @@ def sample_wind(rng, max_speed):
     the air moves towards), from any direction."""
     speed = min(max_speed, 4.0 * rng.weibull(2.0))
     towards = rng.uniform(-math.pi, math.pi)
-    return (speed * math.cos(towards), speed * math.sin(towards))
+    # Rounded to mm/s so that the files and the manifest hold the same numbers.
+    return (round(speed * math.cos(towards), 3), round(speed * math.sin(towards), 3))
 
 
 def headwind_runway(airport, wind):
@@ -141,7 +144,7 @@ class _ScenePlanner:
             weights = pattern_routes.arrival_route_weights(self.frame.sector(*self.airport.spawn_point(bearing)))
             names = sorted(weights)
             route_type = names[int(self.rng.choice(len(names), p=[weights[n] for n in names]))]
-        knobs = {"delay": 0.0, "extension": 0.0, "orbit": False,
+        knobs = {"route_type": route_type, "delay": 0.0, "extension": 0.0, "orbit": False,
                  "go_around": kind == "arrival" and self.rng.random() < self.cfg.go_around_fraction}
         for _ in range(self.cfg.max_attempts):
             plan = self._build(k, kind, bearing, pilot, route_type, knobs)
@@ -166,8 +169,10 @@ class _ScenePlanner:
             start_alt = self.airport.pattern_altitude_msl() + rng.uniform(30.0, 500.0)
             route = builder.build(spawn, route_type, start_alt, extension=knobs["extension"],
                                   orbit=knobs["orbit"], go_around=knobs["go_around"])
-            maneuvers += ["extend_downwind"] * (knobs["extension"] > 0) + ["orbit_360"] * knobs["orbit"]
-            maneuvers += ["go_around"] * knobs["go_around"]
+            # Labels say what the route really holds.
+            maneuvers += ["extend_downwind"] * (knobs["extension"] > 0 and route_type in DOWNWIND_ROUTES)
+            maneuvers += ["orbit_360"] * any(leg.orbit for leg in route.legs)
+            maneuvers += ["go_around"] * any(leg.name == "go_around" for leg in route.legs)
         else:
             route, route_type = pattern_routes.build_departure(self.airport, self.frame, pilot, rng, bearing)
         if knobs["delay"] > 0:
@@ -185,7 +190,7 @@ class _ScenePlanner:
         """What the pilot does about traffic ahead: in the pattern, stretch it
         (extend downwind or a 360 on downwind); otherwise wait."""
         rng = self.rng
-        in_pattern = kind == "arrival" and phase in PATTERN_PHASES
+        in_pattern = kind == "arrival" and phase in PATTERN_PHASES and knobs["route_type"] in DOWNWIND_ROUTES
         if in_pattern and knobs["extension"] < 3000.0 and rng.random() < 0.6:
             if not knobs["orbit"] and rng.random() < 0.35:
                 knobs["orbit"] = True

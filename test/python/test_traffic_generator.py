@@ -59,7 +59,7 @@ def test_data_set_files_are_trajair_and_independent_of_count_and_workers(tmp_pat
         for a in label["aircraft"]:
             track = scene.tracks[a["id"]]
             assert (track.t[0], track.t[-1], len(track)) == (a["start_frame"], a["end_frame"], a["samples"])
-            np.testing.assert_allclose(track.wind, np.tile(label["wind"], (len(track), 1)), atol=1e-3)
+            np.testing.assert_array_equal(track.wind, np.tile(label["wind"], (len(track), 1)))
     assert manifest["counts"]["tracks"] == sum(len(s["aircraft"]) for s in manifest["scenes"])
 
 
@@ -145,7 +145,12 @@ def test_pilots_keep_their_distance_except_in_close_scenes(kbtp, scenes):
         assert not s.close
         flights = {a.aircraft_id: (a.flight.t, a.flight.xyz) for a in s.aircraft}
         assert closest_approach(flights, rule) >= rule.horizontal_m, s.name
-    # Scenes are flagged close in the configured fraction (all or none here).
+    # With the default fraction, only scenes flagged close may lose separation.
+    default = [generate_scene(kbtp, GeneratorConfig(close_fraction=0.25), SEED, i) for i in range(16)]
+    for s in default:
+        flights = {a.aircraft_id: (a.flight.t, a.flight.xyz) for a in s.aircraft}
+        assert s.close or closest_approach(flights, rule) >= rule.horizontal_m, s.name
+    assert 0 < sum(s.close for s in default) < len(default)
     everyone_close = GeneratorConfig(close_fraction=1.0)
     assert all(generate_scene(kbtp, everyone_close, SEED, i).close for i in range(3))
 
@@ -177,7 +182,7 @@ def test_adsb_noise_looks_like_a_receiver(scenes):
     error = np.hypot(*(a.track.xyz[:, :2] - truth[:, :2]).T)
     assert 0.5 < error.mean() < 60.0
     steps = a.track.xyz[:, 2] / adsb_noise.ALTITUDE_STEP
-    np.testing.assert_allclose(steps, np.round(steps), atol=1e-6)       # 25 ft steps
+    np.testing.assert_allclose(steps, np.round(steps), atol=1e-3)       # 25 ft steps
 
 
 def test_route_choice_follows_the_arrival_sector():
