@@ -121,6 +121,16 @@ def _positive_int_arg(text):
     return value
 
 
+def _non_negative_int_arg(text):
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError("expected a non-negative integer, got %r" % text)
+    return value
+
+
 def _cmd_data_generate(args):
     import time
 
@@ -131,7 +141,7 @@ def _cmd_data_generate(args):
                              arrival_fraction=args.arrival_fraction, go_around_fraction=args.go_around_fraction)
     start = time.time()
     manifest = traffic_dataset.generate_dataset(args.out, args.scenes, args.seed, config, workers=args.workers,
-                                                progress=not args.quiet)
+                                                progress=not args.quiet, overwrite=args.overwrite)
     c = manifest["counts"]
     minutes = max(time.time() - start, 1e-6) / 60.0
     print("wrote %d scenes (%s) with %d tracks (%d arrivals, %d departures; runway %s) to %s in %.1f s"
@@ -172,7 +182,7 @@ def _add_data_parser(sub):
     gen = data_sub.add_parser("generate", help="generate scenes of pattern traffic (TrajAir format)")
     gen.add_argument("--out", required=True, help="output folder (train/, val/, test/, manifest.json)")
     gen.add_argument("--scenes", type=_positive_int_arg, required=True, help="number of scenes")
-    gen.add_argument("--seed", type=int, default=0, help="master seed (default 0)")
+    gen.add_argument("--seed", type=_non_negative_int_arg, default=0, help="master seed (default 0)")
     gen.add_argument("--aircraft-per-scene", type=_range_arg, default=(2, 5), metavar="MIN-MAX",
                      help="aircraft per scene (default 2-5)")
     gen.add_argument("--close-fraction", type=_fraction_arg, default=0.05,
@@ -183,6 +193,8 @@ def _add_data_parser(sub):
                      help="fraction of arrivals that go around once (default 0.04)")
     gen.add_argument("--workers", type=_positive_int_arg, default=min(2, os.cpu_count() or 1),
                      help="worker processes (default: 2, or 1 on one core); results do not depend on it")
+    gen.add_argument("--overwrite", action="store_true",
+                     help="replace a data set already in --out (its scene files are deleted)")
     gen.add_argument("--quiet", action="store_true", help="no progress bar")
     gen.set_defaults(func=_cmd_data_generate)
     comp = data_sub.add_parser("compare-real", help="distance of generated arrivals to the real ones")

@@ -26,8 +26,22 @@ MANIFEST = "manifest.json"
 _worker_state = {}
 
 
-def _prepare_folder(out):
-    """Create the output folders; a clear error when that is impossible."""
+def _old_scene_files(out):
+    return [os.path.join(out, split, name) for split in SPLITS if os.path.isdir(os.path.join(out, split))
+            for name in os.listdir(os.path.join(out, split)) if name.startswith("scene_") and name.endswith(".txt")]
+
+
+def _prepare_folder(out, overwrite):
+    """Create the output folders; a clear error when that is impossible, or
+    when they already hold a data set (unless ``overwrite``: then its scene
+    files go, so that no stale scene outlives the new manifest)."""
+    old = _old_scene_files(out) if os.path.isdir(out) else []
+    if old or os.path.isfile(os.path.join(out, MANIFEST)):
+        if not overwrite:
+            raise FileExistsError("%s already holds a generated data set (%d scene files); choose another"
+                                  " folder or pass --overwrite" % (out, len(old)))
+        for path in old:
+            os.remove(path)
     try:
         for split in SPLITS:
             os.makedirs(os.path.join(out, split), exist_ok=True)
@@ -54,13 +68,16 @@ def _make_scene(index):
     return labels
 
 
-def generate_dataset(out, scenes, seed, config=None, workers=1, progress=False, airport_path=None):
+def generate_dataset(out, scenes, seed, config=None, workers=1, progress=False, airport_path=None,
+                     overwrite=False):
     """Write ``scenes`` scenes and the manifest under ``out``; the manifest dict."""
     config = config or GeneratorConfig()
     config.validate()
     if scenes < 1:
         raise ValueError("number of scenes must be at least 1, got %d" % scenes)
-    _prepare_folder(out)
+    if seed < 0:
+        raise ValueError("seed must be a non-negative integer, got %d" % seed)
+    _prepare_folder(out, overwrite)
     indices = range(scenes)
     if workers <= 1:
         _init_worker(config, seed, out, airport_path)

@@ -166,7 +166,9 @@ class _ScenePlanner:
         if kind == "arrival":
             spawn = tuple(float(c) for c in self.airport.spawn_point(bearing))
             builder = pattern_routes.ArrivalBuilder(self.airport, self.frame, pilot, rng)
-            start_alt = self.airport.pattern_altitude_msl() + rng.uniform(30.0, 500.0)
+            # Start no higher than the pilot can lose before reaching the pattern.
+            reach = (self.airport.spawn_ring_radius - 3000.0) / pilot.cruise_speed * pilot.descent_rate
+            start_alt = self.airport.pattern_altitude_msl() + min(rng.uniform(30.0, 500.0), 0.8 * reach)
             route = builder.build(spawn, route_type, start_alt, extension=knobs["extension"],
                                   orbit=knobs["orbit"], go_around=knobs["go_around"])
             # Labels say what the route really holds.

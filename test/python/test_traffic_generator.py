@@ -109,6 +109,17 @@ def test_patterns_are_left_traffic(kbtp, scenes):
     assert checked > 5
 
 
+def test_arrivals_are_at_pattern_altitude_on_downwind(kbtp, scenes):
+    checked = 0
+    for a in _arrivals(scenes):
+        downwind = np.flatnonzero(np.array(a.flight.phase) == "downwind")
+        if downwind.size:
+            pattern = kbtp.pattern_altitude_msl() + a.pilot.pattern_altitude_offset
+            assert abs(a.flight.xyz[downwind[0], 2] - pattern) < 30.0, a.labels()
+            checked += 1
+    assert checked > 5
+
+
 def test_departures_leave_from_the_runway_to_the_ring(kbtp, scenes):
     departures = _departures(scenes)
     assert departures
@@ -203,12 +214,17 @@ def test_cli_generate_plot_and_bad_input(tmp_path, capsys):
     png = tmp_path / "scene.png"
     assert cli.main(["data", "plot", "--scene", str(scene), "--out", str(png)]) == 0
     assert png.stat().st_size > 1000
+    assert cli.main(["data", "generate", "--out", str(out), "--scenes", "1", "--quiet"]) == 1
+    assert "--overwrite" in capsys.readouterr().err
+    assert cli.main(["data", "generate", "--out", str(out), "--scenes", "1", "--quiet", "--overwrite"]) == 0
+    assert len(list(out.glob("*/scene_*.txt"))) == 1                    # no stale scenes left
+    capsys.readouterr()
     blocker = tmp_path / "a_file"
     blocker.write_text("x")
     assert cli.main(["data", "generate", "--out", str(blocker / "sub"), "--scenes", "1", "--quiet"]) == 1
     assert "cannot write to output folder" in capsys.readouterr().err
     for bad in (["--scenes", "1", "--aircraft-per-scene", "5-2"], ["--scenes", "1", "--close-fraction", "2"],
-                ["--scenes", "0"]):
+                ["--scenes", "0"], ["--scenes", "1", "--seed", "-3"]):
         with pytest.raises(SystemExit) as e:
             cli.main(["data", "generate", "--out", str(out)] + bad)
         assert e.value.code == 2
@@ -229,6 +245,7 @@ def test_compare_real_gives_sane_figures(tmp_path):
     assert len(found) >= 10
     assert all(0.0 <= d < 3.0 for d in found)
     assert 0.0 < result["mean_km"] < 1.5 and result["max_km"] == max(found)
+    assert len(result["departures"]["tracks"]) == 16 and 0.0 < result["departures"]["mean_km"] < 1.5
     # A track compared with itself is at distance zero.
     track = trajair.read_csv_track(os.path.join(real, "arrival_from_N_to_08.csv")).xyz[:, :2]
     assert traffic_compare.mean_nearest_distance(track, track) == 0.0
