@@ -184,7 +184,7 @@ class ArrivalBuilder:
             return [self.leg("en_route", join + slant, offset + lateral, alt, cruise),
                     self.leg("entry", join, offset, alt, pat)], join
         if route_type == "midfield_crossing":
-            cross_u = rng.uniform(-0.3 * L, L + 2200.0)
+            cross_u = rng.uniform(-0.3 * L, L + 3000.0)
             out = rng.uniform(0.0, 2000.0)
             join = cross_u - rng.uniform(0.2, 0.8) * offset
             return [self.leg("en_route", cross_u + rng.uniform(-0.5, 0.5) * out, -out, alt, cruise),

@@ -124,6 +124,9 @@ class Flight:
         return self.phase[min(max(i, 0), len(self.phase) - 1)]
 
 
+_MAX_INTERCEPT = math.radians(60.0)
+
+
 def _wrap(a):
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
@@ -192,20 +195,8 @@ def fly(route, pilot, wind, field_elevation, t0=0, dt=0.5, max_time=5400.0):
                 completed = True
                 break
         leg = f.legs[min(f.index, len(f.legs) - 1)]
-        # Lateral guidance: desired ground course, then the air heading that holds it.
-        r_max = G * math.tan(pilot.max_bank) / v
-        if done:
-            rate = 0.0                         # past the end: fly on to the next whole second
-        elif leg.orbit:
-            rate = leg.orbit * r_max
-            f.orbit_turned += abs(rate) * dt
-            if f.orbit_turned >= 2.0 * math.pi:
-                f.index += 1
-                f.orbit_turned = 0.0
-        else:
-            w_perp = -wx * math.sin(course) + wy * math.cos(course)
-            psi_cmd = course - math.asin(max(-0.9, min(0.9, w_perp / v)))
-            rate = max(-r_max, min(r_max, pilot.turn_gain * _wrap(psi_cmd - psi)))
+        # Past the end, fly straight on to the next whole second.
+        rate = 0.0 if done else _turn_rate(f, leg, course, psi, v, wx, wy, pilot, dt)
         bank = math.atan(rate * v / G)
         psi = _wrap(psi + rate * dt)
         # Airspeed and vertical rate.
@@ -220,6 +211,21 @@ def fly(route, pilot, wind, field_elevation, t0=0, dt=0.5, max_time=5400.0):
     return Flight(t=t0 + np.arange(n, dtype=float), xyz=np.column_stack([rec["x"], rec["y"], rec["z"]]),
                   airspeed=np.array(rec["v"]), heading=np.array(rec["psi"]), bank=np.array(rec["bank"]),
                   vertical_rate=np.array(rec["vz"]), phase=rec["phase"], completed=completed)
+
+
+def _turn_rate(f, leg, course, psi, v, wx, wy, pilot, dt):
+    """Yaw rate [rad/s]: a 360 at the pilot's bank limit, or turning the air
+    heading towards the one whose crab holds the desired ground course."""
+    r_max = G * math.tan(pilot.max_bank) / v
+    if leg.orbit:
+        f.orbit_turned += r_max * dt
+        if f.orbit_turned >= 2.0 * math.pi:
+            f.index += 1
+            f.orbit_turned = 0.0
+        return leg.orbit * r_max
+    w_perp = -wx * math.sin(course) + wy * math.cos(course)     # wind across the course, to the left
+    psi_cmd = course - math.asin(max(-0.9, min(0.9, w_perp / v)))
+    return max(-r_max, min(r_max, pilot.turn_gain * _wrap(psi_cmd - psi)))
 
 
 def _done(f, route, x, y):
@@ -256,9 +262,9 @@ def _course(f, x, y, v, pilot):
     if to_go <= lead:
         f.index += 1
         return None, 0.0
-    # Cross-track correction: intercept the track at up to 60 degrees.
-    correction = math.atan(cross / 300.0) * (60.0 / 90.0) * 2.0
-    correction = max(-math.radians(60.0), min(math.radians(60.0), correction))
+    # Cross-track correction: turn towards the track, intercepting it at up to
+    # 60 degrees when more than ~400 m off.
+    correction = max(-_MAX_INTERCEPT, min(_MAX_INTERCEPT, math.atan(cross / 225.0)))
     return math.atan2(ey, ex) - correction, to_go
 
 
