@@ -214,6 +214,8 @@ def test_cli_generate_plot_and_bad_input(tmp_path, capsys):
     png = tmp_path / "scene.png"
     assert cli.main(["data", "plot", "--scene", str(scene), "--out", str(png)]) == 0
     assert png.stat().st_size > 1000
+    assert cli.main(["data", "plot", "--scene", str(tmp_path / "nope.txt"), "--out", str(png)]) == 1
+    assert "nope.txt" in capsys.readouterr().err
     assert cli.main(["data", "generate", "--out", str(out), "--scenes", "1", "--quiet"]) == 1
     assert "--overwrite" in capsys.readouterr().err
     assert cli.main(["data", "generate", "--out", str(out), "--scenes", "1", "--quiet", "--overwrite"]) == 0
