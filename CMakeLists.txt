@@ -12,6 +12,7 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp rospy std_msgs geometry_msgs visualization_msgs message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(ZLIB REQUIRED)
 # catkin sets PYTHON_VERSION; tell pybind11 to use the same interpreter explicitly.
 set(PYBIND11_PYTHON_VERSION ${PYTHON_VERSION})
 find_package(pybind11 REQUIRED)
@@ -45,7 +46,7 @@ add_library(sorts_core STATIC
   src/reference_path.cpp
   src/cost_map.cpp)
 target_include_directories(sorts_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
-target_link_libraries(sorts_core PUBLIC yaml-cpp)
+target_link_libraries(sorts_core PUBLIC yaml-cpp ZLIB::ZLIB)
 set_target_properties(sorts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- sorts._core: the core seen from Python --------------------------------------

@@ -16,6 +16,7 @@
   <build_depend>message_generation</build_depend>
   <build_depend>eigen</build_depend>
   <build_depend>yaml-cpp</build_depend>
+  <build_depend>zlib</build_depend>
   <build_depend>pybind11-dev</build_depend>
 
   <depend>roscpp</depend>

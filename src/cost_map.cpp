@@ -7,6 +7,8 @@
 #include <iterator>
 #include <stdexcept>
 
+#include <zlib.h>
+
 namespace sorts {
 
 namespace {
@@ -48,8 +50,8 @@ CostMap CostMap::from_bytes(const std::vector<uint8_t>& b, const std::string& so
     fail(source, b.size(), "file too short for a cost-map header (" + std::to_string(b.size()) + " bytes)");
   if (std::memcmp(b.data(), kMagic, sizeof kMagic) != 0) fail(source, 0, "not a cost-map file (bad magic)");
   const uint32_t version = read_u32(b, 8);
-  if (version != kVersion)
-    fail(source, 8, "unsupported cost-map version " + std::to_string(version) + " (expected 1)");
+  if (version != 1 && version != kVersion)
+    fail(source, 8, "unsupported cost-map version " + std::to_string(version) + " (expected 1 or 2)");
   const char* names[] = {"nx", "ny", "n_alt", "n_heading", "n_wind"};
   uint32_t dims[5];
   for (int i = 0; i < 5; ++i) {
@@ -77,10 +79,7 @@ CostMap CostMap::from_bytes(const std::vector<uint8_t>& b, const std::string& so
   const size_t edges_bytes = 8 * (static_cast<size_t>(m.n_alt_) + 1);
   const size_t header = kFixedHeaderBytes + edges_bytes;
   const size_t cells = static_cast<size_t>(m.nx_) * m.ny_ * m.n_alt_ * m.n_heading_ * m.n_wind_;
-  if (b.size() != header + cells)
-    fail(source, std::min(b.size(), header), "file is " + std::to_string(b.size()) + " bytes, header says " +
-                                                 std::to_string(header + cells) + " (" + std::to_string(header) +
-                                                 " header + " + std::to_string(cells) + " values)");
+  if (b.size() < header) fail(source, b.size(), "file too short for its altitude band edges");
   m.band_edges_.resize(static_cast<size_t>(m.n_alt_) + 1);
   for (size_t i = 0; i < m.band_edges_.size(); ++i) {
     const size_t at = kFixedHeaderBytes + 8 * i;
@@ -88,7 +87,20 @@ CostMap CostMap::from_bytes(const std::vector<uint8_t>& b, const std::string& so
     if (!std::isfinite(m.band_edges_[i]) || (i > 0 && !(m.band_edges_[i] > m.band_edges_[i - 1])))
       fail(source, at, "altitude band edges must be finite and strictly increasing");
   }
-  m.values_.assign(b.begin() + static_cast<std::ptrdiff_t>(header), b.end());
+  if (version == 1) {  // raw values
+    if (b.size() != header + cells)
+      fail(source, header, "file is " + std::to_string(b.size()) + " bytes, header says " +
+                               std::to_string(header + cells) + " (" + std::to_string(header) + " header + " +
+                               std::to_string(cells) + " values)");
+    m.values_.assign(b.begin() + static_cast<std::ptrdiff_t>(header), b.end());
+  } else {  // zlib-compressed values
+    m.values_.resize(cells);
+    uLongf out_size = static_cast<uLongf>(cells);
+    const int rc = uncompress(m.values_.data(), &out_size, b.data() + header, static_cast<uLong>(b.size() - header));
+    if (rc != Z_OK || out_size != cells)
+      fail(source, header, "compressed values do not inflate to the " + std::to_string(cells) +
+                               " cells the header says (zlib code " + std::to_string(rc) + ")");
+  }
   return m;
 }
 

@@ -16,7 +16,7 @@ namespace sorts {
 class CostMap {
  public:
   static constexpr char kMagic[8] = {'S', 'O', 'R', 'T', 'S', 'C', 'M', '\0'};
-  static constexpr uint32_t kVersion = 1;
+  static constexpr uint32_t kVersion = 2;  // values zlib-compressed; version 1 (raw) still loads
   static constexpr size_t kFixedHeaderBytes = 72;  // before the altitude band edges
 
   CostMap() = default;

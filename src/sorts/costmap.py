@@ -26,13 +26,14 @@ import dataclasses
 import math
 import os
 import struct
+import zlib
 
 import numpy as np
 
 from sorts import _core, track_labels, trajair
 
 MAGIC = b"SORTSCM\0"
-VERSION = 1
+VERSION = 2          # 2: values zlib-compressed (1: raw values, still readable)
 _FIXED = struct.Struct("<8sIIIIIIddddd")     # 72 bytes, then (n_alt + 1) float64 band edges
 CELL_SIZE_M = 100.0
 HALF_EXTENT_M = 12000.0
@@ -164,7 +165,8 @@ def write(cm, path):
         out.write(_FIXED.pack(MAGIC, VERSION, nx, ny, n_alt, n_heading, n_wind, cm.cell_size, cm.origin_x,
                               cm.origin_y, cm.field_elevation, cm.clip_count))
         out.write(np.asarray(cm.band_edges_agl, dtype="<f8").tobytes())
-        out.write(np.ascontiguousarray(cm.values, dtype=np.uint8).tobytes())
+        # Mostly-empty airspace compresses ~50x; the planner inflates it once at start-up.
+        out.write(zlib.compress(np.ascontiguousarray(cm.values, dtype=np.uint8).tobytes(), 9))
 
 
 def read(path):
@@ -177,15 +179,22 @@ def read(path):
     magic, version, nx, ny, n_alt, n_heading, n_wind, cell, ox, oy, fe, clip = _FIXED.unpack_from(data)
     if magic != MAGIC:
         raise ValueError("%s: byte 0: not a cost-map file (bad magic)" % path)
-    if version != VERSION:
+    if version not in (1, 2):
         raise ValueError("%s: byte 8: unsupported cost-map version %d" % (path, version))
     header = _FIXED.size + 8 * (n_alt + 1)
     cells = nx * ny * n_alt * n_heading * n_wind
-    if min(nx, ny, n_alt, n_heading, n_wind) < 1 or len(data) != header + cells:
-        raise ValueError("%s: byte %d: file is %d bytes, header says %d" % (path, min(len(data), header),
-                                                                           len(data), header + cells))
+    if min(nx, ny, n_alt, n_heading, n_wind) < 1 or len(data) < header:
+        raise ValueError("%s: byte %d: bad dimensions or truncated header" % (path, min(len(data), header)))
+    payload = data[header:]
+    if version == 2:
+        try:
+            payload = zlib.decompress(payload)
+        except zlib.error as e:
+            raise ValueError("%s: byte %d: corrupt compressed values: %s" % (path, header, e)) from None
+    if len(payload) != cells:
+        raise ValueError("%s: byte %d: %d values, header says %d" % (path, header, len(payload), cells))
     edges = np.frombuffer(data, dtype="<f8", count=n_alt + 1, offset=_FIXED.size).astype(float)
-    values = np.frombuffer(data, dtype=np.uint8, offset=header).reshape(n_wind, n_heading, n_alt, ny, nx)
+    values = np.frombuffer(payload, dtype=np.uint8).reshape(n_wind, n_heading, n_alt, ny, nx)
     return CostMapData(cell, ox, oy, fe, edges, values.copy(), clip)
 
 

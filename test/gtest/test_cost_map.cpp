@@ -13,6 +13,8 @@
 
 #include "sorts/cost_map.h"
 
+#include <zlib.h>
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -121,8 +123,8 @@ TEST(CostMap, MalformedFilesNameFileAndOffset) {
   b[0] = 'X';
   EXPECT_NE(error_of(b).find("bad.bin: byte 0: not a cost-map file"), std::string::npos);
   b = good;
-  b[8] = 2;
-  EXPECT_NE(error_of(b).find("byte 8: unsupported cost-map version 2"), std::string::npos);
+  b[8] = 3;
+  EXPECT_NE(error_of(b).find("byte 8: unsupported cost-map version 3"), std::string::npos);
   b = good;
   b[12] = 0;  // nx = 0
   EXPECT_NE(error_of(b).find("byte 12: nx = 0 out of range"), std::string::npos);
@@ -139,4 +141,22 @@ TEST(CostMap, MalformedFilesNameFileAndOffset) {
   std::memcpy(b.data() + 80, b.data() + 72, 8);  // second edge = first edge
   EXPECT_NE(error_of(b).find("byte 80: altitude band edges"), std::string::npos);
   EXPECT_THROW(sorts::CostMap::load("/nonexistent/cost_map.bin"), std::runtime_error);
+}
+
+// Version 2 (what `sorts costmap build` writes): the same values, zlib-compressed.
+TEST(CostMap, CompressedFileHoldsTheSameValues) {
+  const std::vector<uint8_t> raw = fixture_bytes();
+  const size_t header = sorts::CostMap::kFixedHeaderBytes + 8 * (kNalt + 1);
+  std::vector<uint8_t> packed(raw.begin(), raw.begin() + static_cast<std::ptrdiff_t>(header));
+  packed[8] = 2;
+  uLongf size = compressBound(static_cast<uLong>(raw.size() - header));
+  std::vector<uint8_t> z(size);
+  ASSERT_EQ(compress(z.data(), &size, raw.data() + header, static_cast<uLong>(raw.size() - header)), Z_OK);
+  packed.insert(packed.end(), z.begin(), z.begin() + static_cast<std::ptrdiff_t>(size));
+  const sorts::CostMap a = sorts::CostMap::from_bytes(raw, "raw");
+  const sorts::CostMap b = sorts::CostMap::from_bytes(packed, "packed");
+  EXPECT_EQ(a.values(), b.values());
+  std::vector<uint8_t> broken = packed;
+  broken.resize(broken.size() - 3);
+  EXPECT_NE(error_of(broken).find("do not inflate"), std::string::npos);
 }

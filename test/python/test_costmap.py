@@ -97,9 +97,10 @@ def test_bad_files_are_named(tmp_path, built):
     data = path.read_bytes()
     bad = tmp_path / "bad.bin"
     bad.write_bytes(data[:-1])
-    with pytest.raises(RuntimeError, match=r"bad\.bin: byte \d+: file is"):
+    # A truncated (compressed) payload: both readers name the file and the offset.
+    with pytest.raises(RuntimeError, match=r"bad\.bin: byte \d+: compressed values do not inflate"):
         costmap.load(str(bad))
-    with pytest.raises(ValueError, match=r"bad\.bin: byte \d+: file is"):
+    with pytest.raises(ValueError, match=r"bad\.bin: byte \d+: corrupt compressed values"):
         costmap.read(str(bad))
     bad.write_bytes(b"NOTACOSTMAP" + data[11:])
     with pytest.raises(RuntimeError, match=r"bad\.bin: byte 0: not a cost-map file"):
