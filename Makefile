@@ -2,6 +2,8 @@
 #   make demo    set up, build, run the main job with defaults
 #   make test    set up, build, run every suite (gtest, pytest, rostest)
 #   make build   set up and build only
+#   make data    generate the default traffic data set (data/generated)
+#   make artefacts  rebuild config/reference_paths.csv and config/cost_map.bin from it
 SHELL := /bin/bash
 .DEFAULT_GOAL := build
 ROOT := $(CURDIR)
@@ -13,7 +15,7 @@ RUN_ENV := source $(ROOT)/install/setup.bash && export PATH=$(ROOT)/.venv/bin:$$
 COLCON_ARGS := --base-paths . --merge-install --event-handlers console_cohesion- summary- \
 	--cmake-args -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON
 
-.PHONY: setup build test test-gtest test-pytest test-rostest demo data clean
+.PHONY: setup build test test-gtest test-pytest test-rostest demo data artefacts clean
 
 setup:
 	@tools/setup.sh
@@ -35,8 +37,14 @@ demo: build
 	@$(RUN_ENV) && sorts demo --out out/demo
 
 # Generated TrajAir-format traffic (see README, "Traffic generator").
+# The default data set (deterministic; ~10 s, ~50 MB, not in git) ...
 data: build
-	@$(RUN_ENV) && sorts data generate --out data/generated --scenes 1000 --seed 1
+	@$(RUN_ENV) && sorts data generate --out data/generated --scenes 1000 --seed 1 --overwrite --quiet
+
+# ... and the committed artefacts built from it: reference paths and cost map.
+artefacts: data
+	@$(RUN_ENV) && sorts refpaths build --tracks data/generated --out config/reference_paths.csv \
+		&& sorts costmap build --tracks data/generated --out config/cost_map.bin
 
 clean:
 	rm -rf build install log out

@@ -21,6 +21,16 @@ import os
 import sys
 
 
+def _output_file(path):
+    """argparse type of a file the command writes: its folder is created."""
+    folder = os.path.dirname(os.path.abspath(path))
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError as e:
+        raise argparse.ArgumentTypeError("cannot create %s: %s" % (folder, e.strerror))
+    return path
+
+
 def _cmd_primitives_export(args):
     from sorts import primitives
 
@@ -286,14 +296,14 @@ def _add_maps_commands(sub):
     ref_sub.required = True
     build = ref_sub.add_parser("build", help="build the reference-path CSV from a TrajAir folder")
     build.add_argument("--tracks", required=True, help="folder of TrajAir scene files (*.txt)")
-    build.add_argument("--out", required=True, help="reference-path CSV to write")
+    build.add_argument("--out", required=True, type=_output_file, help="reference-path CSV to write")
     build.add_argument("--step", type=float, default=50.0, help="arc-length spacing of the paths [m] (default 50)")
-    build.add_argument("--plot", help="also draw the paths into this PNG")
+    build.add_argument("--plot", type=_output_file, help="also draw the paths into this PNG")
     build.add_argument("--config", help="airport YAML (default: the package's config/airport.yaml)")
     build.set_defaults(func=_cmd_refpaths_build)
     show = ref_sub.add_parser("show", help="draw a reference-path CSV")
     show.add_argument("--paths", required=True, help="reference-path CSV")
-    show.add_argument("--out", required=True, help="PNG to write")
+    show.add_argument("--out", required=True, type=_output_file, help="PNG to write")
     show.add_argument("--config", help="airport YAML")
     show.set_defaults(func=_cmd_refpaths_show)
 
@@ -302,7 +312,7 @@ def _add_maps_commands(sub):
     cmap_sub.required = True
     build = cmap_sub.add_parser("build", help="build the binary cost map from a TrajAir folder")
     build.add_argument("--tracks", required=True, help="folder of TrajAir scene files (*.txt)")
-    build.add_argument("--out", required=True, help="cost-map file to write")
+    build.add_argument("--out", required=True, type=_output_file, help="cost-map file to write")
     build.add_argument("--cell-size", type=float, default=100.0, help="cell size [m] (default 100)")
     build.add_argument("--half-extent", type=float, default=12000.0,
                        help="half the side of the square grid around the reference point [m] (default 12000)")
@@ -350,7 +360,7 @@ def _add_data_parser(sub):
     comp.set_defaults(func=_cmd_data_compare_real)
     plot = data_sub.add_parser("plot", help="draw the tracks of one scene over the airport")
     plot.add_argument("--scene", required=True, help="TrajAir scene file")
-    plot.add_argument("--out", required=True, help="PNG file to write")
+    plot.add_argument("--out", required=True, type=_output_file, help="PNG file to write")
     plot.set_defaults(func=_cmd_data_plot)
 
 # ---- end of data ----
@@ -366,8 +376,8 @@ def build_parser():
     prim_sub = prim.add_subparsers(dest="action", metavar="ACTION")
     prim_sub.required = True
     export = prim_sub.add_parser("export", help="write the library in the published text format")
-    export.add_argument("file", help="library file (four lines per primitive)")
-    export.add_argument("--index", help="also write the index file (one line per primitive)")
+    export.add_argument("file", type=_output_file, help="library file (four lines per primitive)")
+    export.add_argument("--index", type=_output_file, help="also write the index file (one line per primitive)")
     export.add_argument("--config", help="primitives YAML (default: the package's config/primitives.yaml)")
     export.set_defaults(func=_cmd_primitives_export)
     compare = prim_sub.add_parser("compare", help="compare with a published library, sample by sample")
@@ -381,7 +391,7 @@ def build_parser():
     apt_sub = apt.add_subparsers(dest="action", metavar="ACTION")
     apt_sub.required = True
     plot = apt_sub.add_parser("plot", help="draw the airport model as a PNG")
-    plot.add_argument("--out", required=True, help="PNG file to write")
+    plot.add_argument("--out", required=True, type=_output_file, help="PNG file to write")
     plot.add_argument("--config", help="airport YAML (default: the package's config/airport.yaml)")
     plot.set_defaults(func=_cmd_airport_plot)
 
@@ -395,7 +405,7 @@ def build_parser():
     bench.set_defaults(func=_cmd_sim_bench)
 
     shot = sub.add_parser("screenshot", help="render rviz headless (Xvfb) into a PNG; needs a running ROS master")
-    shot.add_argument("--out", required=True, help="PNG file to write")
+    shot.add_argument("--out", required=True, type=_output_file, help="PNG file to write")
     shot.add_argument("--config", help="rviz config (default: the package's rviz/sorts.rviz)")
     shot.add_argument("--settle", type=float, default=6.0, help="seconds to let markers arrive (default 6)")
     shot.set_defaults(func=_cmd_screenshot)

@@ -160,3 +160,14 @@ TEST(CostMap, CompressedFileHoldsTheSameValues) {
   broken.resize(broken.size() - 3);
   EXPECT_NE(error_of(broken).find("do not inflate"), std::string::npos);
 }
+
+// The committed default map (config/cost_map.bin, `make artefacts`).
+TEST(CostMap, DefaultMapLoadsAndShowsTheRunway26Final) {
+  const sorts::CostMap m = sorts::CostMap::load(std::string(SORTS_SOURCE_DIR) + "/config/cost_map.bin");
+  EXPECT_EQ(m.nx(), 240);
+  EXPECT_EQ(m.num_heading_sectors(), 8);
+  // Short final of 26 (east of x = 1470 m, heading west, wind_x >= 0), ~100 m AGL.
+  EXPECT_GT(m.lookup(2300.0, 0.0, m.field_elevation() + 100.0, kPi, 1.0), 0.3);
+  // Nobody flies that final eastbound.
+  EXPECT_LT(m.lookup(2300.0, 0.0, m.field_elevation() + 100.0, 0.0, 1.0), 0.1);
+}

@@ -208,3 +208,21 @@ TEST(ReferencePath, SuccessorRowsGiveTheSameDistances) {
   EXPECT_LT(closest.minCoeff(), 50.0);
   EXPECT_THROW(sorts::mean_closest_distance(path, fan, lib.size()), std::out_of_range);
 }
+
+// The committed default set (config/reference_paths.csv, `make artefacts`).
+TEST(ReferencePath, DefaultSetHasEveryArrivalAndDeparture) {
+  const auto set = sorts::ReferencePathSet::load(kSourceDir + "/config/reference_paths.csv", kbtp());
+  EXPECT_EQ(set.size(), 32);
+  for (int r = 0; r < static_cast<int>(kbtp().runways.size()); ++r) {
+    for (int d = 0; d < static_cast<int>(kbtp().entry_directions.size()); ++d) {
+      const sorts::ReferencePath* arrival = set.find(sorts::PathKind::kArrival, r, d);
+      ASSERT_NE(arrival, nullptr);
+      EXPECT_NE(set.find(sorts::PathKind::kDeparture, r, d), nullptr);
+      const int n = arrival->size();
+      ASSERT_GE(n, 2);
+      const Eigen::Vector3d end = arrival->points.col(n - 1), before = arrival->points.col(n - 2);
+      const double heading = std::atan2(end.y() - before.y(), end.x() - before.x());
+      EXPECT_TRUE(kbtp().in_goal(r, end, heading)) << "arrival " << r << " " << d;
+    }
+  }
+}
