@@ -24,13 +24,33 @@ add_message_files(FILES
   Traffic.msg
   AircraftCommand.msg
   IntentNode.msg
-  SimStatus.msg)
+  SimStatus.msg
+  PlannerDecision.msg
+  Event.msg)
 add_service_files(FILES
   IntentQuery.srv
   SpawnAircraft.srv
   RemoveAircraft.srv
   ResetSimulation.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
+# ---- LCM types for the event log (lcm-gen at build time) -----------------------
+find_program(LCM_GEN lcm-gen REQUIRED)
+set(SORTS_LCM_TYPES aircraft_state_t traffic_t command_t planner_decision_t event_t)
+set(SORTS_LCM_PY_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION})
+set(SORTS_LCM_FILES)
+set(SORTS_LCM_OUTPUTS ${SORTS_LCM_PY_DIR}/sorts_lcm/__init__.py)
+foreach(t ${SORTS_LCM_TYPES})
+  list(APPEND SORTS_LCM_FILES ${PROJECT_SOURCE_DIR}/lcm/${t}.lcm)
+  list(APPEND SORTS_LCM_OUTPUTS ${SORTS_LCM_PY_DIR}/sorts_lcm/${t}.py)
+endforeach()
+add_custom_command(OUTPUT ${SORTS_LCM_OUTPUTS}
+  COMMAND ${CMAKE_COMMAND} -E remove_directory ${SORTS_LCM_PY_DIR}/sorts_lcm
+  COMMAND ${LCM_GEN} -p --ppath ${SORTS_LCM_PY_DIR} ${SORTS_LCM_FILES}
+  DEPENDS ${SORTS_LCM_FILES}
+  COMMENT "lcm-gen: Python LCM types (sorts_lcm)")
+add_custom_target(sorts_lcm_types ALL DEPENDS ${SORTS_LCM_OUTPUTS})
+install(DIRECTORY ${SORTS_LCM_PY_DIR}/sorts_lcm DESTINATION ${CATKIN_GLOBAL_PYTHON_DESTINATION})
 
 catkin_package(
   INCLUDE_DIRS include
@@ -70,6 +90,7 @@ install(PROGRAMS
   scripts/airport_markers
   scripts/flight_sim
   scripts/traffic_markers
+  scripts/event_logger
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Tests ------------------------------------------------------------------------
@@ -97,4 +118,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/flight_sim_scripted.test)
   add_rostest(test/rostest/flight_sim_lockstep.test)
   add_rostest(test/rostest/screenshot.test)
+  add_rostest(test/rostest/event_log.test)
 endif()

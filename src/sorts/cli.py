@@ -5,6 +5,7 @@
     sorts airport plot --out PNG
     sorts sim bench [--aircraft N ...] [--json]
     sorts screenshot --out PNG [--config RVIZ] [--settle S]
+    sorts replay LOG [--out PNG | --rviz [--speed X]]
     sorts refpaths build --tracks DIR --out FILE [--plot PNG]
     sorts refpaths show --paths FILE --out PNG
     sorts costmap build --tracks DIR --out FILE
@@ -366,6 +367,20 @@ def _add_data_parser(sub):
 # ---- end of data ----
 
 
+def _cmd_replay(args):
+    from sorts import airport, event_log, replay
+
+    log = event_log.read(args.log)
+    print("%s: %s" % (args.log, replay.summary(log)))
+    if args.rviz:
+        replay.to_rviz(log, args.speed)
+    else:
+        out = args.out or (os.path.splitext(args.log)[0] + ".png")
+        replay.plot(log, airport.load(), _output_file(out), title=os.path.basename(args.log))
+        print("wrote", out)
+    return 0
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="sorts", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -410,6 +425,13 @@ def build_parser():
     shot.add_argument("--settle", type=float, default=6.0, help="seconds to let markers arrive (default 6)")
     shot.set_defaults(func=_cmd_screenshot)
     _add_maps_commands(sub)  # refpaths, costmap
+
+    rep = sub.add_parser("replay", help="re-draw a run from its LCM event log")
+    rep.add_argument("log", help="LCM log file written by the event_logger node")
+    rep.add_argument("--out", help="PNG of the tracks (default: LOG with .png)")
+    rep.add_argument("--rviz", action="store_true", help="re-publish the traffic on /traffic for rviz instead")
+    rep.add_argument("--speed", type=float, default=1.0, help="--rviz playback speed (default 1)")
+    rep.set_defaults(func=_cmd_replay)
 
     demo = sub.add_parser("demo", help="the package's main job with defaults (run by make demo)")
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")

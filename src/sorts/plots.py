@@ -87,3 +87,35 @@ def plot_scene(airport, scene, path):
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
+
+
+def plot_replay(airport, tracks, events, path, title=""):
+    """Tracks of a replayed run ({id: (t, xyz, role)}) over the airport, with
+    the logged events marked; altitude against time beside it."""
+    fig, (ax, ax_z) = plt.subplots(1, 2, figsize=(14, 7), gridspec_kw={"width_ratios": [1.1, 1]})
+    _draw_airport(ax, airport)
+    role_names = {0: "autonomous", 1: "scripted", 2: "human"}
+    for ident, (t, xyz, role) in sorted(tracks.items()):
+        line, = ax.plot(xyz[:, 0] / 1e3, xyz[:, 1] / 1e3, lw=1.2, label="%d (%s)" % (ident, role_names.get(role, "?")))
+        ax.plot(xyz[0, 0] / 1e3, xyz[0, 1] / 1e3, "o", color=line.get_color(), ms=4)
+        ax.plot(xyz[-1, 0] / 1e3, xyz[-1, 1] / 1e3, "s", color=line.get_color(), ms=4)
+        ax_z.plot(t, xyz[:, 2], color=line.get_color(), lw=1)
+    for t, kind, ident in events:
+        if ident in tracks and kind not in ("spawn",):
+            tt, xyz, _ = tracks[ident]
+            i = min(int(np.searchsorted(tt, t)), len(tt) - 1)
+            ax.annotate(kind, (xyz[i, 0] / 1e3, xyz[i, 1] / 1e3), fontsize=7)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [km]")
+    ax.set_ylabel("y [km]")
+    ax.set_title(title or "replay: %d aircraft (o start, [] end)" % len(tracks), fontsize=10)
+    ax.legend(loc="lower left", fontsize=7)
+    ax.grid(alpha=0.3)
+    ax_z.axhline(airport.field_elevation, color="k", lw=1)
+    ax_z.axhline(airport.pattern_altitude_msl(), color="orange", lw=1, ls="--")
+    ax_z.set_xlabel("sim time [s]")
+    ax_z.set_ylabel("altitude MSL [m]")
+    ax_z.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)

@@ -34,7 +34,7 @@ from sensor_msgs.msg import Joy
 from sorts import airport as airport_model
 from sorts import primitives, simulator, trajair
 from sorts.flight_dynamics import KT, Wind
-from sorts.msg import AircraftCommand, AircraftState, SimStatus, Traffic
+from sorts.msg import AircraftCommand, AircraftState, Event, SimStatus, Traffic
 from sorts.srv import (RemoveAircraft, RemoveAircraftResponse, ResetSimulation, ResetSimulationResponse,
                        SpawnAircraft, SpawnAircraftResponse)
 
@@ -116,6 +116,7 @@ class FlightSimNode:
         self.traffic_pub = rospy.Publisher("/traffic", Traffic, queue_size=10)
         self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
         self.status_pub = rospy.Publisher("/flight_sim/status", SimStatus, queue_size=10)
+        self.events_pub = rospy.Publisher("/sorts/events", Event, queue_size=100)
         self.tf = tf2_ros.TransformBroadcaster() if self.publish_tf else None
         rospy.Subscriber("/aircraft_command", AircraftCommand, self.on_command, queue_size=100)
         rospy.Subscriber("/teleop/joy", Joy, self.on_joy, queue_size=10)
@@ -153,6 +154,7 @@ class FlightSimNode:
             if role == simulator.AUTONOMOUS:
                 self.misses.setdefault(aircraft_id, 0)
         rospy.loginfo("flight_sim: spawned %s aircraft %d", simulator.ROLE_NAMES[role], aircraft_id)
+        self.event("spawn", aircraft_id, simulator.ROLE_NAMES[role])
 
     def on_spawn(self, req):
         try:
@@ -171,6 +173,7 @@ class FlightSimNode:
                 return RemoveAircraftResponse(False, str(e))
             self.misses.pop(req.id, None)
         rospy.loginfo("flight_sim: removed aircraft %d", req.id)
+        self.event("removed", req.id, "by request")
         return RemoveAircraftResponse(True, "")
 
     def on_reset(self, req):
@@ -185,6 +188,7 @@ class FlightSimNode:
             self.decisions = 0
             self.wall_start, self.sim_start = time.monotonic(), 0.0
         rospy.loginfo("flight_sim: reset")
+        self.event("reset", -1, "")
         return ResetSimulationResponse(True, "")
 
     # ---- commands ------------------------------------------------------------
@@ -214,6 +218,11 @@ class FlightSimNode:
                 self.sim.command_setpoints(ident, (90.0 + 30.0 * axes[3]) * KT, math.radians(30.0) * axes[0],
                                            1000.0 * FPM * axes[1])
 
+    def event(self, kind, aircraft_id, text, t=None):
+        msg = Event(kind=kind, aircraft_id=aircraft_id, text=text)
+        msg.header.stamp = rospy.Time.from_sec(self.sim.time if t is None else t)
+        self.events_pub.publish(msg)
+
     # ---- the loop ------------------------------------------------------------
     def publish(self, decision):
         with self.lock:
@@ -221,6 +230,7 @@ class FlightSimNode:
             states = self.sim.states()
             for t, ident, text in self.sim.events:
                 rospy.loginfo("flight_sim: t=%.1f aircraft %d: %s", t, ident, text)
+                self.event("track_end", ident, text, t)
             self.sim.events.clear()
             if decision:
                 self.pending_stamp = stamp
