@@ -12,6 +12,8 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp rospy std_msgs geometry_msgs visualization_msgs message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# FCL (Debian libfcl-dev) for the planner's separation checks.
+find_package(fcl REQUIRED)
 # catkin sets PYTHON_VERSION; tell pybind11 to use the same interpreter explicitly.
 set(PYBIND11_PYTHON_VERSION ${PYTHON_VERSION})
 find_package(pybind11 REQUIRED)
@@ -37,10 +39,28 @@ catkin_package(
 add_library(sorts_core STATIC
   src/primitive_library.cpp
   src/airport.cpp
-  src/config_yaml.cpp)
+  src/config_yaml.cpp
+  src/situation.cpp
+  src/trajectory.cpp
+  src/tcpa.cpp
+  src/separation.cpp
+  src/search_tree.cpp
+  src/mcts_planner.cpp
+  src/baseline_planner.cpp)
 target_include_directories(sorts_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
-target_link_libraries(sorts_core PUBLIC yaml-cpp)
+target_link_libraries(sorts_core PUBLIC yaml-cpp fcl)
 set_target_properties(sorts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Fixture-grade analytic evaluators (intent, value, polyline reference) for the
+# planner's tests and benchmark; not installed, not the project's models.
+add_library(sorts_standins STATIC src/standin_models.cpp)
+target_link_libraries(sorts_standins PUBLIC sorts_core)
+
+# The planner benchmark: prints one JSON object (simulations/s, latency) for
+# fixed 2-, 3- and 4-aircraft situations with the stand-in evaluators.
+add_executable(planner_bench src/planner_bench.cpp)
+target_link_libraries(planner_bench sorts_standins sorts_core)
+target_compile_definitions(planner_bench PRIVATE SORTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ---- sorts._core: the core seen from Python --------------------------------------
 # Built into the devel space's Python package (for tests from the build tree)
@@ -54,6 +74,7 @@ set_target_properties(_core PROPERTIES
 install(TARGETS sorts_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS planner_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 install(DIRECTORY include/sorts/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -74,6 +95,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_airport test/gtest/test_airport.cpp)
   target_link_libraries(test_airport sorts_core gtest_main)
   target_compile_definitions(test_airport PRIVATE ${SORTS_TEST_DEFS})
+
+  foreach(t test_search_tree test_separation test_tcpa test_mcts_planner test_baseline_planner)
+    catkin_add_gtest(${t} test/gtest/${t}.cpp)
+    target_link_libraries(${t} sorts_standins sorts_core gtest_main)
+    target_compile_definitions(${t} PRIVATE ${SORTS_TEST_DEFS})
+  endforeach()
 
   file(GLOB SORTS_ROSTESTS RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
   foreach(t ${SORTS_ROSTESTS})

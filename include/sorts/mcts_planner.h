@@ -1,0 +1,205 @@
+// SoRTS: Monte Carlo Tree Search over motion primitives, guided by the
+// intent model (p_theta), the reference paths (p_r) and the cost map (v).
+//
+// One search per decision. The tree expands the tree agents' future states
+// alternately (round robin: ego, then the other tree agents, then the ego
+// again, each move one 20 s primitive). At a node where agent m moves:
+//   select   a = argmax U(s,a) = Q + c1 S + c2 R over m's unpruned primitives
+//   expand   a new node gets v(s) from the ValueModel (per tree agent),
+//            p_theta from the IntentModel and p_r from the ReferenceModel
+//            over its mover's primitives, N(s) = 1; successors that lose
+//            separation with the other aircraft over the same 20 s are pruned
+//   backup   v returns up the path; each edge's Q uses the value of the
+//            agent that chose it (every aircraft is selfish about its own
+//            cost map value, and the tree is general-sum).
+// New leaves are evaluated in batches: up to batch_size leaves are collected
+// with virtual loss, then one IntentModel call serves them all.
+//
+// Terminal states: the ego reaching the goal region of its runway aligned
+// (goal_value), loss of separation (a node whose every successor is pruned:
+// collision_value for all), the ego leaving the boundary (boundary_value).
+// Other tree agents that land or leave stop moving and stop constraining.
+//
+// The decision is the root action with the most visits. The tree is reset
+// for the next decision (as in the paper) unless reuse_tree is set.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sorts/airport.h"
+#include "sorts/evaluators.h"
+#include "sorts/primitive_library.h"
+#include "sorts/search_tree.h"
+#include "sorts/separation.h"
+#include "sorts/situation.h"
+
+namespace sorts {
+
+enum class TreeAgentsRule {
+  kEgoAndClosestByTcpa,  // the paper: ego + the aircraft closest to it by TCPA
+  kAll,                  // every aircraft (up to kMaxTreeAgents)
+};
+
+// How aircraft outside the tree move in collision checks and intent histories.
+enum class OtherAgentsPrediction {
+  kConstantVelocity,  // straight on at the current heading, airspeed, vertical rate
+  kMostLikelyIntent,  // chain of the intent model's most likely primitive
+};
+
+struct PlannerConfig {
+  double c1 = 2.0;  // weight of S (intent-guided exploration), paper default
+  double c2 = 5.0;  // weight of R (reference path), paper default
+  // Budget: stop at whichever comes first; 0 switches a limit off (not both).
+  int max_iterations = 1000;  // simulations per decision
+  double max_wall_ms = 0.0;   // anytime limit on the search's wall time
+  int batch_size = 16;        // leaves per IntentModel call (1: plain sequential MCTS)
+  // Depth limit in sim time: nodes whose next move would start at or after
+  // root time + horizon_s are leaves that keep returning their value.
+  // 120 s = 6 primitives per agent: beyond two minutes other aircraft's
+  // predicted motion says little, and the cost map already encodes where
+  // traffic goes, so deeper plies buy little for what they cost.
+  double horizon_s = 120.0;
+  SeparationConfig separation;
+  uint64_t seed = 1;
+  TreeAgentsRule tree_agents = TreeAgentsRule::kEgoAndClosestByTcpa;
+  // TCPA rule: aircraft whose closest approach comes within this distance are
+  // threats (2 d: closer than that, separation is at stake).
+  double tcpa_threat_distance = 1000.0;
+  OtherAgentsPrediction other_prediction = OtherAgentsPrediction::kConstantVelocity;
+  // A tree agent that has not yet moved over a span constrains the agent
+  // moving now through its constant-velocity motion over that span (so the
+  // ego does not count on others yielding). Off: only committed moves count.
+  bool check_uncommitted_tree_agents = true;
+  // Keep the subtree under the chosen action when the next situation matches
+  // one of its nodes (see plan()); off in the paper.
+  bool reuse_tree = false;
+  double reuse_position_tolerance = 150.0;  // [m]
+  double reuse_heading_tolerance = 0.35;    // [rad]
+  // Most nodes one search may create; 0: max_iterations + batch_size + 1, or
+  // 20000 for a wall-time-only budget.
+  int node_capacity = 0;
+  // Reaching the goal beats every cost-map value (those are in [0, 1]), so a
+  // search that sees the goal prefers it to loitering in well-trodden cells.
+  double goal_value = 2.0;
+  double collision_value = -1.0;  // also the value a virtual-loss visit counts as
+  double boundary_value = -1.0;
+};
+
+struct ActionVisits {
+  int primitive = -1;
+  int visits = 0;
+  double q = 0.0, p_theta = 0.0, p_r = 0.0;
+};
+
+struct Decision {
+  int primitive = -1;                  // the action to fly
+  bool separation_unavoidable = false; // every root action was pruned; primitive is the prior's best
+  std::vector<ActionVisits> top;       // the most visited root actions, best first (up to 5)
+  std::vector<int> tree_agent_ids;     // ego first
+  int iterations = 0;                  // simulations (each ends in a new or terminal leaf)
+  int nodes = 0;
+  int leaves_evaluated = 0;            // nodes that got an intent prior
+  int intent_calls = 0;
+  int root_pruned = 0;                 // ego actions removed for loss of separation
+  int max_depth = 0;
+  long fcl_queries = 0;
+  bool reused_tree = false;
+  double latency_ms = 0.0;             // wall time of plan()
+};
+
+// Throws std::invalid_argument for unusable parameters (non-positive
+// budget, batch size, horizon, ...).
+void validate_config(const PlannerConfig& config);
+
+class MctsPlanner {
+ public:
+  // The planner keeps references to the library, airport and models; they
+  // must outlive it. Throws std::invalid_argument for a bad config.
+  MctsPlanner(const PlannerConfig& config, const PrimitiveLibrary& library, const Airport& airport,
+              const ValueModel& value, const ReferenceModel& reference, IntentModel& intent);
+  ~MctsPlanner();
+
+  // One decision. Throws std::invalid_argument for a bad situation (see
+  // validate_situation), std::runtime_error when an evaluator fails.
+  Decision plan(const Situation& situation);
+
+  const PlannerConfig& config() const { return config_; }
+  const SearchTree& tree() const { return tree_; }
+  // Situation index of tree agent i of the last search (0 = ego).
+  const std::vector<int>& tree_agents() const { return tree_agents_; }
+
+ private:
+  struct Move {
+    Pose start;
+    int primitive = -1;
+  };
+
+  void prepare(const Situation& s);
+  void predict_others();
+  bool try_reuse(const Situation& s);
+  void init_root();
+  int create_child(int parent, int action);
+  void evaluate_values(int node);
+  // Edges, pruning, p_r; queues the node for p_theta. False when every successor is pruned.
+  bool expand(int node);
+  void collect_moves(int node);
+  void build_obstacles(int node, int mover);
+  // Where situation agent i is at `time` on the path to current_node_ (real
+  // track before the root, tree moves or predictions after it).
+  Eigen::Vector3d agent_position_at(int situation_index, double time) const;
+  // Appends one intent query to the batch: every agent's track ending at `now`.
+  void append_history_at(int mover_situation_index, double now);
+  void flush_batch();
+  void backup(int leaf);
+  void undo_virtual_loss(int node);
+  int select(int node);
+  int next_mover(const AgentNodeState* states, int after) const;
+  Decision finish(const std::chrono::steady_clock::time_point& start);
+
+  PlannerConfig config_;
+  const PrimitiveLibrary& library_;
+  const Airport& airport_;
+  const ValueModel& value_;
+  const ReferenceModel& reference_;
+  IntentModel& intent_;
+  SeparationChecker separation_;
+  SearchTree tree_;
+
+  // Per decision.
+  const Situation* situation_ = nullptr;
+  std::vector<int> tree_agents_;   // situation indices, ego first
+  std::vector<int> other_agents_;  // situation indices outside the tree
+  std::vector<int> tree_slot_;     // situation index -> tree agent index or -1
+  std::vector<int> tree_agent_ids_prev_;
+  int max_steps_ = 0;
+  double root_time_ = 0.0;
+  // Non-tree agents' predicted motion: [other][step][x|y|z][sample].
+  std::vector<double> other_samples_;
+  // Per situation agent: history at dt, oldest first, extended backwards to
+  // the intent model's length.
+  std::vector<std::vector<Eigen::Vector3d>> histories_;
+
+  // Scratch, kept between decisions.
+  SuccessorTrajectories successors_;
+  ObstacleSet obstacles_;
+  std::vector<uint8_t> conflict_;
+  Eigen::ArrayXd p_r_;
+  std::vector<Move> moves_;  // [tree agent][step] along the path being worked on
+  IntentBatch batch_;
+  std::vector<int> batch_nodes_;
+  PrimitiveRows intent_out_;
+  int current_node_ = 0;
+  bool cv_tree_agents_ = false;  // histories with tree agents flying straight on (intent chains)
+  uint64_t rng_ = 1;
+  int iterations_ = 0, leaves_evaluated_ = 0, intent_calls_ = 0, max_depth_ = 0;
+  long fcl_at_start_ = 0;
+  bool reused_ = false;
+  int reuse_root_ = -1;
+  int last_choice_ = -1;
+};
+
+}  // namespace sorts

@@ -1,0 +1,604 @@
+#include "sorts/mcts_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "sorts/tcpa.h"
+#include "sorts/trajectory.h"
+#include "sorts/units.h"
+
+namespace sorts {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double elapsed_ms(const Clock::time_point& since) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
+}
+
+uint64_t splitmix(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+bool is_leaf_kind(NodeKind k) { return k == NodeKind::kTerminal || k == NodeKind::kHorizon; }
+
+}  // namespace
+
+void validate_config(const PlannerConfig& c) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("planner config: " + what); };
+  if (!std::isfinite(c.c1) || c.c1 < 0.0) bad("c1 must be finite and >= 0");
+  if (!std::isfinite(c.c2) || c.c2 < 0.0) bad("c2 must be finite and >= 0");
+  if (c.max_iterations < 0) bad("max_iterations must be >= 0");
+  if (!std::isfinite(c.max_wall_ms) || c.max_wall_ms < 0.0) bad("max_wall_ms must be finite and >= 0");
+  if (c.max_iterations == 0 && c.max_wall_ms == 0.0) bad("set max_iterations or max_wall_ms (both are 0)");
+  if (c.batch_size < 1) bad("batch_size must be >= 1");
+  if (!std::isfinite(c.horizon_s) || c.horizon_s <= 0.0) bad("horizon_s must be positive");
+  if (c.node_capacity < 0) bad("node_capacity must be >= 0");
+  if (!std::isfinite(c.tcpa_threat_distance) || c.tcpa_threat_distance < 0.0) bad("tcpa_threat_distance must be >= 0");
+  if (!std::isfinite(c.goal_value) || !std::isfinite(c.collision_value) || !std::isfinite(c.boundary_value)) {
+    bad("terminal values must be finite");
+  }
+}
+
+MctsPlanner::MctsPlanner(const PlannerConfig& config, const PrimitiveLibrary& library, const Airport& airport,
+                         const ValueModel& value, const ReferenceModel& reference, IntentModel& intent)
+    : config_(config),
+      library_(library),
+      airport_(airport),
+      value_(value),
+      reference_(reference),
+      intent_(intent),
+      separation_(config.separation, library) {
+  validate_config(config);
+  if (intent.history_length() < 1) throw std::invalid_argument("planner: the intent model reads no history");
+  if (!(intent.history_dt() > 0.0)) throw std::invalid_argument("planner: intent history dt must be positive");
+  conflict_.resize(static_cast<size_t>(library.size()));
+  p_r_.resize(library.size());
+}
+
+MctsPlanner::~MctsPlanner() = default;
+
+// ---- Per-decision set-up -------------------------------------------------------------
+
+void MctsPlanner::prepare(const Situation& s) {
+  validate_situation(s, airport_);
+  situation_ = &s;
+  const int n = static_cast<int>(s.agents.size());
+  const int ego = s.ego_index();
+  tree_agents_.assign(1, ego);
+  if (config_.tree_agents == TreeAgentsRule::kAll) {
+    if (n > kMaxTreeAgents) {
+      throw std::invalid_argument("planner: " + std::to_string(n) + " aircraft do not fit one tree (at most " +
+                                  std::to_string(kMaxTreeAgents) + "); use the closest-by-TCPA rule");
+    }
+    for (int i = 0; i < n; ++i) {
+      if (i != ego) tree_agents_.push_back(i);
+    }
+  } else {
+    const int other = closest_by_tcpa(s, config_.tcpa_threat_distance);
+    if (other >= 0) tree_agents_.push_back(other);
+  }
+  tree_slot_.assign(static_cast<size_t>(n), -1);
+  for (size_t j = 0; j < tree_agents_.size(); ++j) tree_slot_[static_cast<size_t>(tree_agents_[j])] = static_cast<int>(j);
+  other_agents_.clear();
+  for (int i = 0; i < n; ++i) {
+    if (tree_slot_[static_cast<size_t>(i)] < 0) other_agents_.push_back(i);
+  }
+
+  root_time_ = s.time;
+  max_steps_ = std::max(1, static_cast<int>(std::ceil(config_.horizon_s / library_.duration() - 1e-9)));
+  moves_.assign(tree_agents_.size() * static_cast<size_t>(max_steps_), Move{});
+
+  batch_.num_agents = n;
+  batch_.history_length = intent_.history_length();
+  batch_.dt = intent_.history_dt();
+  batch_.wind = s.wind;
+  batch_.goals.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) batch_.goals[static_cast<size_t>(i)] = s.agents[static_cast<size_t>(i)].goal_runway;
+  batch_.clear_nodes();
+  batch_.positions.reserve(static_cast<size_t>(config_.batch_size) * n * batch_.history_length * 3);
+  batch_.mover.reserve(static_cast<size_t>(config_.batch_size));
+  batch_nodes_.clear();
+  batch_nodes_.reserve(static_cast<size_t>(config_.batch_size));
+  if (intent_out_.rows() < std::max(config_.batch_size, n) || intent_out_.cols() != library_.size()) {
+    intent_out_.resize(std::max(config_.batch_size, n), library_.size());
+  }
+  rng_ = splitmix(config_.seed);
+  iterations_ = leaves_evaluated_ = intent_calls_ = 0;
+  predict_others();
+}
+
+void MctsPlanner::predict_others() {
+  const int S = library_.samples();
+  const double D = library_.duration();
+  const size_t per_agent = static_cast<size_t>(max_steps_) * 3 * S;
+  other_samples_.assign(other_agents_.size() * per_agent, 0.0);
+  for (size_t o = 0; o < other_agents_.size(); ++o) {
+    const AgentInput& a = situation_->agents[static_cast<size_t>(other_agents_[o])];
+    for (int k = 0; k < max_steps_; ++k) {
+      double* x = other_samples_.data() + o * per_agent + static_cast<size_t>(k) * 3 * S;
+      constant_velocity_samples(library_, a.pose.position, a.pose.heading, a.airspeed, a.vertical_rate, D * k, x,
+                                x + S, x + 2 * S);
+    }
+  }
+  if (config_.other_prediction != OtherAgentsPrediction::kMostLikelyIntent || other_agents_.empty()) return;
+
+  // Chain the intent model's most likely primitive, one batched call per step
+  // for all non-tree aircraft; tree aircraft count as flying straight on.
+  std::vector<Pose> poses;
+  for (int i : other_agents_) poses.push_back(situation_->agents[static_cast<size_t>(i)].pose);
+  tree_.reset(static_cast<int>(tree_agents_.size()), library_.size(), 1);
+  const int root = tree_.add_node(-1, -1);
+  for (size_t j = 0; j < tree_agents_.size(); ++j) {
+    const AgentInput& a = situation_->agents[static_cast<size_t>(tree_agents_[j])];
+    AgentNodeState& st = tree_.states(root)[j];
+    st = AgentNodeState{};
+    st.position = a.pose.position;
+    st.heading = a.pose.heading;
+    st.airspeed = a.airspeed;
+    st.vertical_rate = a.vertical_rate;
+  }
+  current_node_ = root;
+  cv_tree_agents_ = true;
+  for (int k = 0; k < max_steps_; ++k) {
+    batch_.clear_nodes();
+    const double now = root_time_ + D * k;
+    for (size_t o = 0; o < other_agents_.size(); ++o) append_history_at(other_agents_[o], now);
+    const int n = batch_.size();
+    intent_.predict(batch_, intent_out_.topRows(n));
+    ++intent_calls_;
+    for (size_t o = 0; o < other_agents_.size(); ++o) {
+      int best = 0;
+      intent_out_.row(static_cast<Eigen::Index>(o)).maxCoeff(&best);
+      double* x = other_samples_.data() + o * per_agent + static_cast<size_t>(k) * 3 * S;
+      place_primitive(library_, best, poses[o], x, x + S, x + 2 * S);
+      poses[o] = library_.end_pose(best, poses[o]);
+    }
+  }
+  cv_tree_agents_ = false;
+  batch_.clear_nodes();
+}
+
+// ---- Positions for intent histories --------------------------------------------------
+
+Eigen::Vector3d MctsPlanner::agent_position_at(int i, double time) const {
+  const AgentInput& a = situation_->agents[static_cast<size_t>(i)];
+  const double D = library_.duration();
+  if (time <= root_time_ + 1e-9) return track_position(a, root_time_ - time);
+  const int slot = tree_slot_[static_cast<size_t>(i)];
+  const int step = std::min(static_cast<int>(std::floor((time - root_time_) / D)), max_steps_);
+  const double local = time - root_time_ - D * step;
+  if (slot >= 0) {
+    const AgentNodeState& st = tree_.states(current_node_)[slot];
+    if (cv_tree_agents_) {
+      const double t = time - root_time_;
+      const Eigen::Vector2d vh = horizontal_velocity(a);
+      return a.pose.position + t * Eigen::Vector3d(vh.x(), vh.y(), a.vertical_rate);
+    }
+    if (step >= st.steps) return st.position;  // at its current time, or frozen after landing
+    const Move& m = moves_[static_cast<size_t>(slot) * max_steps_ + step];
+    return primitive_pose_at(library_, m.primitive, m.start, local).position;
+  }
+  // Outside the tree: its predicted motion.
+  const int S = library_.samples();
+  const size_t o = static_cast<size_t>(std::find(other_agents_.begin(), other_agents_.end(), i) - other_agents_.begin());
+  const int k = std::min(step, max_steps_ - 1);
+  const double u = std::clamp(time - root_time_ - D * k, 0.0, D);
+  const double dt = D / (S - 1);
+  const int s0 = std::min(static_cast<int>(u / dt), S - 2);
+  const double f = u / dt - s0;
+  const double* x = other_samples_.data() + (o * max_steps_ + static_cast<size_t>(k)) * 3 * S;
+  Eigen::Vector3d p0(x[s0], x[S + s0], x[2 * S + s0]), p1(x[s0 + 1], x[S + s0 + 1], x[2 * S + s0 + 1]);
+  return (1.0 - f) * p0 + f * p1;
+}
+
+void MctsPlanner::append_history_at(int mover, double now) {
+  const int n = batch_.num_agents, T = batch_.history_length;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < T; ++j) {
+      const Eigen::Vector3d p = agent_position_at(i, now - (T - 1 - j) * batch_.dt);
+      batch_.positions.push_back(p.x());
+      batch_.positions.push_back(p.y());
+      batch_.positions.push_back(p.z());
+    }
+  }
+  batch_.mover.push_back(mover);
+}
+
+// ---- Tree building -------------------------------------------------------------------
+
+void MctsPlanner::init_root() {
+  int capacity = config_.node_capacity;
+  if (capacity == 0) capacity = config_.max_iterations > 0 ? config_.max_iterations + config_.batch_size + 1 : 20000;
+  tree_.reset(static_cast<int>(tree_agents_.size()), library_.size(), capacity);
+  const int root = tree_.add_node(-1, -1);
+  for (size_t j = 0; j < tree_agents_.size(); ++j) {
+    const AgentInput& a = situation_->agents[static_cast<size_t>(tree_agents_[j])];
+    AgentNodeState& st = tree_.states(root)[j];
+    st = AgentNodeState{};
+    st.position = a.pose.position;
+    st.heading = units::wrap_angle(a.pose.heading);
+    st.airspeed = a.airspeed;
+    st.vertical_rate = a.vertical_rate;
+  }
+  tree_.node(root).mover = 0;
+  evaluate_values(root);
+  if (expand(root)) flush_batch();
+  tree_.node(root).visits = 1;
+}
+
+int MctsPlanner::next_mover(const AgentNodeState* states, int after) const {
+  const int n = static_cast<int>(tree_agents_.size());
+  for (int i = 1; i <= n; ++i) {
+    const int j = (after + i) % n;
+    if (states[j].status == AgentStatus::kFlying) return j;
+  }
+  return -1;
+}
+
+void MctsPlanner::evaluate_values(int node) {
+  const AgentNodeState* st = tree_.states(node);
+  float* v = tree_.values(node);
+  for (size_t j = 0; j < tree_agents_.size(); ++j) {
+    if (st[j].status == AgentStatus::kReachedGoal) {
+      v[j] = static_cast<float>(config_.goal_value);
+    } else if (st[j].status == AgentStatus::kLeftBoundary) {
+      v[j] = static_cast<float>(config_.boundary_value);
+    } else {
+      const double x = value_.value(st[j].position, st[j].heading, situation_->wind_sign);
+      if (!std::isfinite(x)) throw std::runtime_error("planner: the value model returned a non-finite value");
+      v[j] = static_cast<float>(x);
+    }
+  }
+}
+
+int MctsPlanner::create_child(int parent, int action) {
+  const int c = tree_.add_node(parent, action);
+  if (c < 0) return -1;
+  Node& nd = tree_.node(c);
+  max_depth_ = std::max<int>(max_depth_, nd.depth);
+  const int m = tree_.node(parent).mover;
+  AgentNodeState* st = tree_.states(c);
+  AgentNodeState& a = st[m];
+  const Pose start{a.position, a.heading};
+  const PrimitiveSpec& spec = library_.spec(action);
+  const int runway = situation_->agents[static_cast<size_t>(tree_agents_[static_cast<size_t>(m)])].goal_runway;
+  const double c0 = std::cos(start.heading), s0 = std::sin(start.heading);
+  const int S = library_.samples();
+  // The goal counts when any sample of the move is in the region, aligned.
+  for (int k = 1; k < S; ++k) {
+    const double bx = library_.body_x()(action, k), by = library_.body_y()(action, k);
+    const Eigen::Vector3d p = start.position + Eigen::Vector3d(c0 * bx - s0 * by, s0 * bx + c0 * by,
+                                                               library_.body_z()(action, k));
+    const double heading = start.heading + spec.yaw_rate * library_.sample_time(k);
+    if (airport_.in_goal(runway, p, heading)) {
+      a.position = p;
+      a.heading = units::wrap_angle(heading);
+      a.status = AgentStatus::kReachedGoal;
+      break;
+    }
+  }
+  if (a.status == AgentStatus::kFlying) {
+    const Pose end = library_.end_pose(action, start);
+    a.position = end.position;
+    a.heading = end.heading;
+    if (airport_.outside_boundary(a.position)) a.status = AgentStatus::kLeftBoundary;
+  }
+  a.airspeed = spec.airspeed;
+  a.vertical_rate = spec.vertical_rate;
+  a.steps = static_cast<int16_t>(a.steps + 1);
+
+  evaluate_values(c);
+  if (st[0].status != AgentStatus::kFlying) {
+    nd.kind = NodeKind::kTerminal;
+    nd.reason = st[0].status == AgentStatus::kReachedGoal ? TerminalReason::kGoal : TerminalReason::kBoundary;
+    return c;
+  }
+  const int next = next_mover(st, m);  // the ego is flying, so there is one
+  nd.mover = static_cast<int8_t>(next);
+  nd.kind = st[next].steps >= max_steps_ ? NodeKind::kHorizon : NodeKind::kPending;
+  return c;
+}
+
+void MctsPlanner::collect_moves(int node) {
+  // Each ancestor p chose one move for its mover: the primitive of the child on our path.
+  for (int c = node, p = tree_.node(node).parent; p >= 0; c = p, p = tree_.node(p).parent) {
+    const int m = tree_.node(p).mover;
+    const AgentNodeState& st = tree_.states(p)[m];
+    Move& mv = moves_[static_cast<size_t>(m) * max_steps_ + st.steps];
+    mv.start = Pose{st.position, st.heading};
+    mv.primitive = tree_.node(c).action;
+  }
+}
+
+void MctsPlanner::build_obstacles(int node, int mover) {
+  const int S = library_.samples();
+  const AgentNodeState* st = tree_.states(node);
+  const int k = st[mover].steps;
+  obstacles_.reset(S);
+  for (int j = 0; j < static_cast<int>(tree_agents_.size()); ++j) {
+    if (j == mover || st[j].status != AgentStatus::kFlying) continue;
+    if (st[j].steps > k) {
+      // Already committed over this span in the tree.
+      const Move& mv = moves_[static_cast<size_t>(j) * max_steps_ + k];
+      double* x = obstacles_.add_x();
+      place_primitive(library_, mv.primitive, mv.start, x, obstacles_.last_y(), obstacles_.last_z());
+    } else if (config_.check_uncommitted_tree_agents) {
+      double* x = obstacles_.add_x();
+      constant_velocity_samples(library_, st[j].position, st[j].heading, st[j].airspeed, st[j].vertical_rate, 0.0,
+                                x, obstacles_.last_y(), obstacles_.last_z());
+    } else {
+      continue;
+    }
+    obstacles_.finish_last();
+  }
+  if (k < max_steps_) {
+    for (size_t o = 0; o < other_agents_.size(); ++o) {
+      const double* src = other_samples_.data() + (o * max_steps_ + static_cast<size_t>(k)) * 3 * S;
+      double* x = obstacles_.add_x();
+      std::copy(src, src + S, x);
+      std::copy(src + S, src + 2 * S, obstacles_.last_y());
+      std::copy(src + 2 * S, src + 3 * S, obstacles_.last_z());
+      obstacles_.finish_last();
+    }
+  }
+}
+
+bool MctsPlanner::expand(int node) {
+  Node& nd = tree_.node(node);
+  const int m = nd.mover;
+  const AgentNodeState& st = tree_.states(node)[m];
+  const Pose start{st.position, st.heading};
+  library_.place_all(start, successors_);
+  collect_moves(node);
+  build_obstacles(node, m);
+  const int conflicts = separation_.prune(st.position, successors_, obstacles_, conflict_.data());
+  tree_.expand(node);
+  Edge* e = tree_.edges(node);
+  const int A = library_.size();
+  for (int a = 0; a < A; ++a) e[a].pruned = conflict_[static_cast<size_t>(a)];
+  if (conflicts == A) {
+    nd.kind = NodeKind::kTerminal;
+    nd.reason = TerminalReason::kLossOfSeparation;
+    std::fill(tree_.values(node), tree_.values(node) + tree_agents_.size(), static_cast<float>(config_.collision_value));
+    return false;
+  }
+  const int si = tree_agents_[static_cast<size_t>(m)];
+  const AgentInput& a = situation_->agents[static_cast<size_t>(si)];
+  reference_.distribution(AgentKey{si, a.id, a.goal_runway}, start, successors_, p_r_);
+  for (int i = 0; i < A; ++i) {
+    if (!(p_r_(i) >= 0.0) || !std::isfinite(p_r_(i))) {
+      throw std::runtime_error("planner: the reference model returned a negative or non-finite probability");
+    }
+    e[i].p_r = static_cast<float>(p_r_(i));
+    // R(s,a) is the running mean of p_r(s,a); before the first visit it
+    // starts at p_r itself (the update rule keeps it there), so the
+    // reference path steers which untried actions are tried, not only the
+    // intent prior through S.
+    e[i].r = e[i].p_r;
+  }
+  current_node_ = node;
+  append_history_at(si, root_time_ + library_.duration() * st.steps);
+  batch_nodes_.push_back(node);
+  nd.kind = NodeKind::kPending;
+  return true;
+}
+
+void MctsPlanner::flush_batch() {
+  const int n = batch_.size();
+  if (n == 0) return;
+  auto out = intent_out_.topRows(n);
+  intent_.predict(batch_, out);
+  ++intent_calls_;
+  const int A = library_.size();
+  for (int b = 0; b < n; ++b) {
+    const int node = batch_nodes_[static_cast<size_t>(b)];
+    Edge* e = tree_.edges(node);
+    for (int a = 0; a < A; ++a) {
+      const double p = out(b, a);
+      if (!(p >= 0.0) || !std::isfinite(p)) {
+        throw std::runtime_error("planner: the intent model returned a negative or non-finite probability");
+      }
+      e[a].p_theta = static_cast<float>(p);
+    }
+    tree_.node(node).kind = NodeKind::kOpen;
+  }
+  leaves_evaluated_ += n;
+  for (int b = 0; b < n; ++b) {
+    const int node = batch_nodes_[static_cast<size_t>(b)];
+    if (node == 0) continue;  // the root's evaluation is no simulation
+    tree_.node(node).visits = 1;
+    backup(node);
+    ++iterations_;
+  }
+  batch_.clear_nodes();
+  batch_nodes_.clear();
+}
+
+void MctsPlanner::backup(int leaf) {
+  const float* v = tree_.values(leaf);
+  for (int c = leaf, p = tree_.node(leaf).parent; p >= 0; c = p, p = tree_.node(p).parent) {
+    Node& pn = tree_.node(p);
+    Edge& e = tree_.edges(p)[tree_.node(c).action];
+    if (e.virtual_loss > 0) {
+      --e.virtual_loss;
+      --pn.virtual_visits;
+    }
+    update_edge(e, v[pn.mover]);
+    ++pn.visits;
+  }
+}
+
+void MctsPlanner::undo_virtual_loss(int node) {
+  for (int c = node, p = tree_.node(node).parent; p >= 0; c = p, p = tree_.node(p).parent) {
+    Edge& e = tree_.edges(p)[tree_.node(c).action];
+    if (e.virtual_loss > 0) {
+      --e.virtual_loss;
+      --tree_.node(p).virtual_visits;
+    }
+  }
+}
+
+int MctsPlanner::select(int node) {
+  const Node& nd = tree_.node(node);
+  const Edge* e = tree_.edges(node);
+  const int parent_visits = nd.visits + nd.virtual_visits;
+  int best = -1, ties = 0;
+  double best_u = -std::numeric_limits<double>::infinity();
+  for (int a = 0; a < library_.size(); ++a) {
+    if (e[a].pruned) continue;
+    const double u = uct_score(e[a], parent_visits, config_.c1, config_.c2, config_.collision_value);
+    if (u > best_u) {
+      best_u = u;
+      best = a;
+      ties = 1;
+    } else if (u == best_u) {
+      // Exact ties (common among unvisited actions with equal priors) are
+      // broken uniformly by the seeded generator, so a seed fixes the search.
+      ++ties;
+      rng_ ^= rng_ << 13;
+      rng_ ^= rng_ >> 7;
+      rng_ ^= rng_ << 17;
+      if (rng_ % static_cast<uint64_t>(ties) == 0) best = a;
+    }
+  }
+  return best;
+}
+
+// ---- The search ----------------------------------------------------------------------
+
+Decision MctsPlanner::plan(const Situation& s) {
+  const Clock::time_point start = Clock::now();
+  fcl_at_start_ = separation_.fcl_queries();
+  prepare(s);
+  max_depth_ = 0;
+  init_root();
+  const int root = 0;
+  // The wall-time budget is the search's; set-up and the root's evaluation
+  // come before it (they are small, except for the first touch of the
+  // tree's memory in a planner's first decision).
+  const Clock::time_point search_start = Clock::now();
+  const bool limit_iterations = config_.max_iterations > 0;
+  const bool limit_time = config_.max_wall_ms > 0.0;
+  auto budget_left = [&](int pending) {
+    if (limit_iterations && iterations_ + pending >= config_.max_iterations) return false;
+    if (limit_time && elapsed_ms(search_start) >= config_.max_wall_ms) return false;
+    return true;
+  };
+
+  while (tree_.node(root).kind == NodeKind::kOpen && budget_left(0) && !tree_.full()) {
+    const int before = iterations_;
+    bool stalled = false;
+    while (static_cast<int>(batch_nodes_.size()) < config_.batch_size &&
+           budget_left(static_cast<int>(batch_nodes_.size())) && !tree_.full() && !stalled) {
+      int n = root;
+      for (;;) {
+        Node& nd = tree_.node(n);
+        if (is_leaf_kind(nd.kind)) {
+          ++nd.visits;
+          backup(n);
+          ++iterations_;
+          break;
+        }
+        if (nd.kind == NodeKind::kPending) {
+          // Reached a leaf already waiting in this batch: evaluate what we have first.
+          undo_virtual_loss(n);
+          stalled = true;
+          break;
+        }
+        const int a = select(n);
+        if (a < 0) throw std::logic_error("planner: an open node without selectable actions");
+        Edge& e = tree_.edges(n)[a];
+        ++e.virtual_loss;
+        ++nd.virtual_visits;
+        if (e.child >= 0) {
+          n = e.child;
+          continue;
+        }
+        const int c = create_child(n, a);
+        if (c < 0) {  // tree full
+          --e.virtual_loss;
+          --nd.virtual_visits;
+          undo_virtual_loss(n);
+          stalled = true;
+          break;
+        }
+        tree_.edges(n)[a].child = c;  // re-read: the edge storage is stable, the reference too
+        if (tree_.node(c).kind == NodeKind::kPending && expand(c)) break;  // queued for the batch
+        tree_.node(c).visits = 1;
+        backup(c);
+        ++iterations_;
+        break;
+      }
+    }
+    flush_batch();
+    if (iterations_ == before) break;  // nothing more can be searched
+  }
+  return finish(start);
+}
+
+Decision MctsPlanner::finish(const Clock::time_point& start) {
+  Decision d;
+  for (int j : tree_agents_) d.tree_agent_ids.push_back(situation_->agents[static_cast<size_t>(j)].id);
+  const Edge* e = tree_.edges(0);
+  const int A = library_.size();
+  std::vector<int> order;
+  order.reserve(static_cast<size_t>(A));
+  for (int a = 0; a < A; ++a) {
+    if (e[a].pruned) {
+      ++d.root_pruned;
+    } else {
+      order.push_back(a);
+    }
+  }
+  if (order.empty()) {
+    // Every action loses separation: fly the one that keeps the largest
+    // minimum distance to the others over the next primitive.
+    d.separation_unavoidable = true;
+    const AgentNodeState& st = tree_.states(0)[0];
+    library_.place_all(Pose{st.position, st.heading}, successors_);
+    double best = -1.0;
+    for (int a = 0; a < A; ++a) {
+      double closest = std::numeric_limits<double>::infinity();
+      for (int o = 0; o < obstacles_.size(); ++o) {
+        for (int k = 0; k < library_.samples(); ++k) {
+          closest = std::min(closest, std::hypot(successors_.x(a, k) - obstacles_.x(o)[k],
+                                                 successors_.y(a, k) - obstacles_.y(o)[k]));
+        }
+      }
+      if (closest > best) {
+        best = closest;
+        d.primitive = a;
+      }
+    }
+  } else {
+    // Most visits; ties (e.g. a budget too small to visit all) by Q, then by prior.
+    std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+      if (e[x].n != e[y].n) return e[x].n > e[y].n;
+      if (e[x].q != e[y].q) return e[x].q > e[y].q;
+      return e[x].p_theta > e[y].p_theta;
+    });
+    d.primitive = order.front();
+    for (size_t i = 0; i < order.size() && i < 5; ++i) {
+      const Edge& x = e[order[i]];
+      d.top.push_back(ActionVisits{order[i], x.n, x.q, x.p_theta, x.p_r});
+    }
+  }
+  d.iterations = iterations_;
+  d.nodes = tree_.size();
+  d.leaves_evaluated = leaves_evaluated_;
+  d.intent_calls = intent_calls_;
+  d.max_depth = max_depth_;
+  d.fcl_queries = separation_.fcl_queries() - fcl_at_start_;
+  d.reused_tree = false;
+  d.latency_ms = elapsed_ms(start);
+  return d;
+}
+
+}  // namespace sorts

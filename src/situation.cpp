@@ -1,0 +1,78 @@
+#include "sorts/situation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace sorts {
+namespace {
+
+[[noreturn]] void fail(const AgentInput& a, size_t index, const std::string& what) {
+  std::ostringstream msg;
+  msg << "situation: agent " << index << " (id " << a.id << ") " << what;
+  throw std::invalid_argument(msg.str());
+}
+
+bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+}  // namespace
+
+int Situation::ego_index() const {
+  int ego = -1;
+  for (size_t i = 0; i < agents.size(); ++i) {
+    if (!agents[i].is_ego) continue;
+    if (ego >= 0) throw std::invalid_argument("situation: more than one agent is marked as ego");
+    ego = static_cast<int>(i);
+  }
+  if (ego < 0) throw std::invalid_argument("situation: no agent is marked as ego");
+  return ego;
+}
+
+Eigen::Vector3d track_position(const AgentInput& a, double seconds_ago) {
+  const auto& h = a.history;
+  if (h.empty()) throw std::invalid_argument("track_position: the agent has no history");
+  const double idx = static_cast<double>(h.size() - 1) - seconds_ago;
+  if (idx >= 0.0) {
+    const size_t k = static_cast<size_t>(std::floor(idx));
+    if (k + 1 >= h.size()) return h.back();
+    const double f = idx - static_cast<double>(k);
+    return (1.0 - f) * h[k] + f * h[k + 1];
+  }
+  Eigen::Vector3d v;
+  if (h.size() >= 2) {
+    v = h[1] - h[0];
+  } else {
+    const double w = std::min(std::abs(a.vertical_rate), a.airspeed);
+    const double vh = std::sqrt(a.airspeed * a.airspeed - w * w);
+    v = Eigen::Vector3d(vh * std::cos(a.pose.heading), vh * std::sin(a.pose.heading), a.vertical_rate);
+  }
+  return h.front() + idx * v;
+}
+
+void validate_situation(const Situation& s, const Airport& airport) {
+  if (s.agents.empty()) throw std::invalid_argument("situation: no agents");
+  if (!std::isfinite(s.time)) throw std::invalid_argument("situation: non-finite time");
+  if (!s.wind.allFinite()) throw std::invalid_argument("situation: non-finite wind");
+  s.ego_index();
+  std::set<int> ids;
+  for (size_t i = 0; i < s.agents.size(); ++i) {
+    const AgentInput& a = s.agents[i];
+    if (!ids.insert(a.id).second) fail(a, i, "has the same id as an earlier agent");
+    if (!finite(a.pose.position)) fail(a, i, "has a non-finite position");
+    if (!std::isfinite(a.pose.heading)) fail(a, i, "has a non-finite heading");
+    if (!std::isfinite(a.airspeed) || a.airspeed <= 0.0) fail(a, i, "needs a finite, positive airspeed");
+    if (!std::isfinite(a.vertical_rate)) fail(a, i, "has a non-finite vertical rate");
+    if (a.history.empty()) fail(a, i, "has no history (at least the current position is needed)");
+    for (size_t k = 0; k < a.history.size(); ++k) {
+      if (!finite(a.history[k])) fail(a, i, "has a non-finite history sample " + std::to_string(k));
+    }
+    if (a.goal_runway < 0 || a.goal_runway >= static_cast<int>(airport.runways.size())) {
+      fail(a, i, "has an unknown goal runway index " + std::to_string(a.goal_runway) + " (airport has " +
+                     std::to_string(airport.runways.size()) + " runways)");
+    }
+  }
+}
+
+}  // namespace sorts

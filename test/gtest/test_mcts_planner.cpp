@@ -1,0 +1,346 @@
+// SoRTS planner: first values, pruning in the tree, tree-agent selection,
+// determinism, batching, bad input, and closed-loop flights with the
+// analytic stand-in evaluators.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "planner_fixtures.h"
+#include "sorts/mcts_planner.h"
+#include "sorts/standin_models.h"
+#include "sorts/trajectory.h"
+
+namespace u = sorts::units;
+using sorts::standin::Polyline;
+
+namespace {
+
+const sorts::Airport& A() { return fixtures::airport(); }
+const sorts::PrimitiveLibrary& L() { return fixtures::library(); }
+
+struct Models {
+  sorts::standin::AnalyticIntentModel intent{L(), A()};
+  sorts::standin::AnalyticValueModel value{A(), 0, 1};
+  sorts::standin::PolylineReferenceModel reference;
+  Models() {
+    for (int r = 0; r < 2; ++r) reference.set_runway_path(r, sorts::standin::approach_path(A(), r));
+  }
+};
+
+// Ego on the 45-degree entry to runway 08's downwind, 1.5 km before the entry leg starts.
+sorts::AgentInput entry_ego(int id = 1) {
+  const sorts::PatternLegs legs = A().pattern_legs(0);
+  const Eigen::Vector2d dir = (legs.downwind_entry - legs.entry_start).normalized();
+  const Eigen::Vector2d p = legs.entry_start - 1500.0 * dir;
+  return fixtures::straight_agent(id, {p.x(), p.y(), A().pattern_altitude_msl()}, std::atan2(dir.y(), dir.x()),
+                                  u::knots(80), 0, true);
+}
+
+sorts::Situation single(const sorts::AgentInput& ego) {
+  sorts::Situation s;
+  s.agents.push_back(ego);
+  return s;
+}
+
+double horizontal_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return (a.head<2>() - b.head<2>()).norm();
+}
+
+}  // namespace
+
+TEST(MctsPlanner, ALeafsFirstValueIsItsValueModelValue) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 1;
+  c.batch_size = 1;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  const sorts::Situation s = single(entry_ego());
+  const sorts::Decision d = planner.plan(s);
+  EXPECT_EQ(d.iterations, 1);
+  EXPECT_EQ(d.nodes, 2);
+  ASSERT_EQ(d.top.front().visits, 1);
+  const sorts::SearchTree& t = planner.tree();
+  const int a = d.primitive;
+  const sorts::Edge& e = t.edges(0)[a];
+  ASSERT_EQ(e.child, 1);
+  const sorts::Pose end = L().end_pose(a, s.agents[0].pose);
+  EXPECT_NEAR(e.q, m.value.value(end.position, end.heading, s.wind_sign), 1e-6);
+  EXPECT_NEAR(e.r, e.p_r, 1e-9);  // R is the running mean of the edge's p_r
+  EXPECT_EQ(t.node(1).visits, 1);  // N(s) = 1 for a new node
+  EXPECT_EQ(t.node(0).visits, 2);
+  // Before any visit Q = 0 and R = p_r, so the first pick maximises
+  // c1 sqrt(N(s) = 1) / 1 * p_theta + c2 p_r.
+  double best = 0.0;
+  for (int i = 0; i < L().size(); ++i) {
+    best = std::max(best, c.c1 * t.edges(0)[i].p_theta + c.c2 * t.edges(0)[i].p_r);
+  }
+  EXPECT_NEAR(c.c1 * e.p_theta + c.c2 * e.p_r, best, 1e-6);
+}
+
+TEST(MctsPlanner, PrunesExactlyTheBranchesThatLoseSeparation) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 200;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  sorts::Situation s;
+  s.agents.push_back(fixtures::straight_agent(1, {0, 3000, 700}, 0.0, 40.0, 0, true));
+  s.agents.push_back(fixtures::straight_agent(2, {900, 4200, 700}, -u::kPi / 2, 50.0, 0, false));
+  const sorts::Decision d = planner.plan(s);
+  const sorts::SearchTree& t = planner.tree();
+  sorts::SeparationChecker checker(c.separation, L());
+  sorts::SuccessorTrajectories succ;
+  sorts::ObstacleSet obstacles;
+  std::vector<uint8_t> expected(static_cast<size_t>(L().size()));
+  const int S = L().samples();
+
+  // Root (the ego moves): against the other aircraft flying straight on.
+  L().place_all(s.agents[0].pose, succ);
+  obstacles.reset(S);
+  double* x = obstacles.add_x();
+  sorts::constant_velocity_samples(L(), s.agents[1].pose.position, s.agents[1].pose.heading, 50.0, 0.0, 0.0, x,
+                                   obstacles.last_y(), obstacles.last_z());
+  obstacles.finish_last();
+  const int n = checker.prune(s.agents[0].pose.position, succ, obstacles, expected.data());
+  EXPECT_GT(n, 10);
+  EXPECT_EQ(d.root_pruned, n);
+  for (int a = 0; a < L().size(); ++a) EXPECT_EQ(t.edges(0)[a].pruned, expected[static_cast<size_t>(a)]) << a;
+  EXPECT_NE(t.edges(0)[d.primitive].pruned, 1);
+
+  // A child (the other aircraft moves): against the ego's committed primitive.
+  const int ego_action = d.primitive;
+  const int child = t.edges(0)[ego_action].child;
+  ASSERT_GE(child, 0);
+  ASSERT_EQ(t.node(child).mover, 1);
+  obstacles.reset(S);
+  x = obstacles.add_x();
+  sorts::place_primitive(L(), ego_action, s.agents[0].pose, x, obstacles.last_y(), obstacles.last_z());
+  obstacles.finish_last();
+  L().place_all(s.agents[1].pose, succ);
+  checker.prune(s.agents[1].pose.position, succ, obstacles, expected.data());
+  for (int a = 0; a < L().size(); ++a) EXPECT_EQ(t.edges(child)[a].pruned, expected[static_cast<size_t>(a)]) << a;
+  // Pruned branches are never entered.
+  for (int a = 0; a < L().size(); ++a) {
+    if (t.edges(0)[a].pruned) {
+      EXPECT_EQ(t.edges(0)[a].n, 0);
+      EXPECT_EQ(t.edges(0)[a].child, -1);
+    }
+  }
+}
+
+TEST(MctsPlanner, TreeHoldsTheEgoAndTheAircraftClosestByTcpa) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 50;
+  sorts::Situation s;
+  s.agents.push_back(fixtures::straight_agent(10, {-3000, 3000, 700}, 0.0, 50.0, 0, true));
+  s.agents.push_back(fixtures::straight_agent(20, {5000, 3100, 700}, u::kPi, 50.0, 0, false));   // TCPA 80 s
+  s.agents.push_back(fixtures::straight_agent(30, {1000, 2900, 900}, u::kPi, 50.0, 0, false));   // TCPA 40 s
+  s.agents.push_back(fixtures::straight_agent(40, {-5000, 3000, 700}, u::kPi, 50.0, 0, false));  // diverging
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  const sorts::Decision d = planner.plan(s);
+  EXPECT_EQ(d.tree_agent_ids, (std::vector<int>{10, 30}));
+  c.tree_agents = sorts::TreeAgentsRule::kAll;
+  sorts::MctsPlanner all(c, L(), A(), m.value, m.reference, m.intent);
+  EXPECT_EQ(all.plan(s).tree_agent_ids, (std::vector<int>{10, 20, 30, 40}));
+}
+
+TEST(MctsPlanner, SameSeedSameDecision) {
+  Models m1, m2;
+  sorts::PlannerConfig c;
+  c.max_iterations = 400;
+  c.seed = 7;
+  sorts::Situation s;
+  s.agents.push_back(fixtures::straight_agent(1, {-6000, 3000, 700}, 0.0, 50.0, 0, true));
+  s.agents.push_back(fixtures::straight_agent(2, {6000, 3000, 700}, u::kPi, 50.0, 1, false));
+  s.agents.push_back(fixtures::straight_agent(3, {0, -6000, 800}, u::kPi / 2, 45.0, 0, false));
+  sorts::MctsPlanner p1(c, L(), A(), m1.value, m1.reference, m1.intent);
+  sorts::MctsPlanner p2(c, L(), A(), m2.value, m2.reference, m2.intent);
+  const sorts::Decision a = p1.plan(s), b = p2.plan(s), again = p1.plan(s);
+  for (const sorts::Decision* d : {&b, &again}) {
+    EXPECT_EQ(d->primitive, a.primitive);
+    EXPECT_EQ(d->nodes, a.nodes);
+    ASSERT_EQ(d->top.size(), a.top.size());
+    for (size_t i = 0; i < a.top.size(); ++i) {
+      EXPECT_EQ(d->top[i].primitive, a.top[i].primitive);
+      EXPECT_EQ(d->top[i].visits, a.top[i].visits);
+    }
+  }
+}
+
+TEST(MctsPlanner, EvaluatesLeavesInBatches) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 640;
+  c.batch_size = 32;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  sorts::Situation s;
+  s.agents.push_back(fixtures::straight_agent(1, {-6000, 3000, 700}, 0.0, 50.0, 0, true));
+  s.agents.push_back(fixtures::straight_agent(2, {6000, 3000, 700}, u::kPi, 50.0, 1, false));
+  const sorts::Decision d = planner.plan(s);
+  EXPECT_LE(d.iterations, 640);
+  EXPECT_GT(d.iterations, 600);
+  EXPECT_EQ(d.intent_calls, m.intent.calls());
+  EXPECT_EQ(d.leaves_evaluated, m.intent.nodes_seen());
+  // Far fewer calls than leaves: most calls carry a full batch.
+  EXPECT_LT(d.intent_calls * 4, d.leaves_evaluated);
+  EXPECT_GE(d.max_depth, 4);
+  // Visits are conserved: the root's N(s) is 1 + the simulations through it.
+  const sorts::SearchTree& t = planner.tree();
+  int sum = 0;
+  for (int a = 0; a < L().size(); ++a) {
+    sum += t.edges(0)[a].n;
+    EXPECT_EQ(t.edges(0)[a].virtual_loss, 0);
+  }
+  EXPECT_EQ(sum, d.iterations);
+  EXPECT_EQ(t.node(0).visits, d.iterations + 1);
+}
+
+TEST(MctsPlanner, WallTimeBudgetStopsTheSearch) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 0;
+  c.max_wall_ms = 30.0;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  const sorts::Decision d = planner.plan(single(entry_ego()));
+  EXPECT_GT(d.iterations, 0);
+  EXPECT_GE(d.primitive, 0);
+}
+
+TEST(MctsPlanner, FindsTheGoalFromShortFinal) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 300;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  // 2 km out on runway 08's centreline, 10 m above the goal region: one
+  // descending primitive reaches it.
+  const sorts::Decision d = planner.plan(
+      single(fixtures::straight_agent(1, {-2000, 0, A().field_elevation + 260.0}, 0.0, u::knots(80), 0, true)));
+  const sorts::SearchTree& t = planner.tree();
+  const int child = t.edges(0)[d.primitive].child;
+  ASSERT_GE(child, 0);
+  EXPECT_EQ(t.node(child).reason, sorts::TerminalReason::kGoal);
+  EXPECT_NEAR(d.top.front().q, c.goal_value, 1e-6);
+  EXPECT_LT(L().spec(d.primitive).vertical_rate, 0.0);
+}
+
+TEST(MctsPlanner, BadInputGetsAClearError) {
+  Models m;
+  sorts::MctsPlanner planner(sorts::PlannerConfig{}, L(), A(), m.value, m.reference, m.intent);
+  auto expect_error = [&](const sorts::Situation& s, const std::string& words) {
+    try {
+      planner.plan(s);
+      ADD_FAILURE() << "no error for: " << words;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  sorts::Situation s = single(entry_ego());
+  s.agents.push_back(fixtures::straight_agent(2, {0, 0, 700}, 0.0, 50.0, 0, false));
+  sorts::Situation nan = s;
+  nan.agents[1].pose.position.x() = std::numeric_limits<double>::quiet_NaN();
+  expect_error(nan, "agent 1 (id 2) has a non-finite position");
+  sorts::Situation nan_history = s;
+  nan_history.agents[0].history[3].z() = std::numeric_limits<double>::infinity();
+  expect_error(nan_history, "non-finite history sample 3");
+  sorts::Situation no_history = s;
+  no_history.agents[1].history.clear();
+  expect_error(no_history, "has no history");
+  sorts::Situation runway = s;
+  runway.agents[1].goal_runway = 5;
+  expect_error(runway, "unknown goal runway index 5");
+  sorts::Situation no_ego = s;
+  no_ego.agents[0].is_ego = false;
+  expect_error(no_ego, "no agent is marked as ego");
+  sorts::Situation empty;
+  expect_error(empty, "no agents");
+  sorts::Situation still = s;
+  still.agents[0].airspeed = 0.0;
+  expect_error(still, "positive airspeed");
+  // The planner still works after refusing bad input.
+  EXPECT_GE(planner.plan(s).primitive, 0);
+
+  sorts::PlannerConfig bad;
+  bad.batch_size = 0;
+  EXPECT_THROW(sorts::MctsPlanner(bad, L(), A(), m.value, m.reference, m.intent), std::invalid_argument);
+  bad = sorts::PlannerConfig{};
+  bad.max_iterations = 0;
+  EXPECT_THROW(sorts::MctsPlanner(bad, L(), A(), m.value, m.reference, m.intent), std::invalid_argument);
+  bad = sorts::PlannerConfig{};
+  bad.tree_agents = sorts::TreeAgentsRule::kAll;
+  sorts::MctsPlanner all(bad, L(), A(), m.value, m.reference, m.intent);
+  sorts::Situation crowd = single(entry_ego());
+  for (int i = 0; i < sorts::kMaxTreeAgents; ++i) {
+    crowd.agents.push_back(fixtures::straight_agent(100 + i, {-8000.0 + 2000 * i, -5000, 700}, 0.0, 50.0, 0, false));
+  }
+  EXPECT_THROW(all.plan(crowd), std::invalid_argument);
+}
+
+// Closed loop: plan, fly the chosen primitive for the decision interval (10 s), repeat.
+TEST(MctsPlanner, ClosedLoopSingleAircraftFollowsItsReferenceToTheGoal) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 300;
+  sorts::Situation s = single(entry_ego());
+  // The reference: from where the aircraft starts, along the approach path.
+  Polyline path = sorts::standin::approach_path(A(), 0);
+  path.insert(path.begin(), s.agents[0].pose.position);
+  m.reference.set_runway_path(0, path);
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  std::vector<Eigen::Vector3d> trace;
+  std::vector<double> headings;
+  bool landed = false;
+  int decisions = 0;
+  for (; decisions < 60 && !landed; ++decisions) {
+    const sorts::Decision d = planner.plan(s);
+    ASSERT_GE(d.primitive, 0);
+    const size_t from = trace.size();
+    fixtures::fly(s.agents[0], d.primitive, 10.0, &trace, &headings);
+    s.time += 10.0;
+    for (size_t k = from; k < trace.size() && !landed; ++k) landed = A().in_goal(0, trace[k], headings[k]);
+  }
+  EXPECT_TRUE(landed) << "not in runway 08's goal region after " << decisions << " decisions, at "
+                      << s.agents[0].pose.position.transpose();
+  double worst = 0.0;
+  for (const auto& p : trace) worst = std::max(worst, sorts::standin::closest_point(path, p, 0.0).distance);
+  std::ostringstream flown;
+  for (size_t k = 0; k < trace.size(); k += 10) flown << "  " << trace[k].transpose() << "\n";
+  EXPECT_LT(worst, 1000.0) << "strayed from the reference path:\n" << flown.str();
+}
+
+TEST(MctsPlanner, ClosedLoopHeadOnAircraftKeepSeparation) {
+  Models m;
+  sorts::standin::AnalyticIntentModel intent(L(), A(), 11, 500.0, 0.0);  // no runway pull
+  sorts::standin::ConstantValueModel value(0.5);
+  sorts::standin::PolylineReferenceModel reference;
+  reference.set_agent_path(1, {{-12000, 3000, 700}, {12000, 3000, 700}});
+  reference.set_agent_path(2, {{12000, 3000, 700}, {-12000, 3000, 700}});
+  sorts::PlannerConfig c;
+  c.max_iterations = 400;
+  sorts::MctsPlanner p1(c, L(), A(), value, reference, intent), p2(c, L(), A(), value, reference, intent);
+  std::vector<sorts::AgentInput> ac = {
+      fixtures::straight_agent(1, {-6000, 3000, 700}, 0.0, u::knots(100), 0, true),
+      fixtures::straight_agent(2, {6000, 3000, 700}, u::kPi, u::knots(100), 0, false)};
+  std::vector<Eigen::Vector3d> t1, t2;
+  double min_d = horizontal_distance(ac[0].pose.position, ac[1].pose.position);
+  for (int step = 0; step < 24; ++step) {
+    sorts::Situation s;
+    s.time = 10.0 * step;
+    s.agents = ac;
+    s.agents[0].is_ego = true;
+    s.agents[1].is_ego = false;
+    const sorts::Decision d1 = p1.plan(s);
+    s.agents[0].is_ego = false;
+    s.agents[1].is_ego = true;
+    const sorts::Decision d2 = p2.plan(s);
+    fixtures::fly(ac[0], d1.primitive, 10.0, &t1);
+    fixtures::fly(ac[1], d2.primitive, 10.0, &t2);
+  }
+  for (size_t k = 0; k < t1.size(); ++k) min_d = std::min(min_d, horizontal_distance(t1[k], t2[k]));
+  EXPECT_GT(min_d, 500.0);
+  // They pass each other rather than turning back.
+  EXPECT_GT(ac[0].pose.position.x(), ac[1].pose.position.x());
+}
