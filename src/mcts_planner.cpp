@@ -133,18 +133,6 @@ void MctsPlanner::predict_others() {
   // for all non-tree aircraft; tree aircraft count as flying straight on.
   std::vector<Pose> poses;
   for (int i : other_agents_) poses.push_back(situation_->agents[static_cast<size_t>(i)].pose);
-  tree_.reset(static_cast<int>(tree_agents_.size()), library_.size(), 1);
-  const int root = tree_.add_node(-1, -1);
-  for (size_t j = 0; j < tree_agents_.size(); ++j) {
-    const AgentInput& a = situation_->agents[static_cast<size_t>(tree_agents_[j])];
-    AgentNodeState& st = tree_.states(root)[j];
-    st = AgentNodeState{};
-    st.position = a.pose.position;
-    st.heading = a.pose.heading;
-    st.airspeed = a.airspeed;
-    st.vertical_rate = a.vertical_rate;
-  }
-  current_node_ = root;
   cv_tree_agents_ = true;
   for (int k = 0; k < max_steps_; ++k) {
     batch_.clear_nodes();
@@ -175,12 +163,12 @@ Eigen::Vector3d MctsPlanner::agent_position_at(int i, double time) const {
   const int step = std::min(static_cast<int>(std::floor((time - root_time_) / D)), max_steps_);
   const double local = time - root_time_ - D * step;
   if (slot >= 0) {
-    const AgentNodeState& st = tree_.states(current_node_)[slot];
     if (cv_tree_agents_) {
       const double t = time - root_time_;
       const Eigen::Vector2d vh = horizontal_velocity(a);
       return a.pose.position + t * Eigen::Vector3d(vh.x(), vh.y(), a.vertical_rate);
     }
+    const AgentNodeState& st = tree_.states(current_node_)[slot];
     if (step >= st.steps) return st.position;  // at its current time, or frozen after landing
     const Move& m = moves_[static_cast<size_t>(slot) * max_steps_ + step];
     return primitive_pose_at(library_, m.primitive, m.start, local).position;
@@ -188,7 +176,9 @@ Eigen::Vector3d MctsPlanner::agent_position_at(int i, double time) const {
   // Outside the tree: its predicted motion.
   const int S = library_.samples();
   const size_t o = static_cast<size_t>(std::find(other_agents_.begin(), other_agents_.end(), i) - other_agents_.begin());
-  const int k = std::min(step, max_steps_ - 1);
+  // A time on a step boundary is the end of the earlier step (the later one
+  // may not be predicted yet while an intent chain is being built).
+  const int k = std::clamp(static_cast<int>(std::ceil((time - root_time_) / D)) - 1, 0, max_steps_ - 1);
   const double u = std::clamp(time - root_time_ - D * k, 0.0, D);
   const double dt = D / (S - 1);
   const int s0 = std::min(static_cast<int>(u / dt), S - 2);
@@ -213,10 +203,13 @@ void MctsPlanner::append_history_at(int mover, double now) {
 
 // ---- Tree building -------------------------------------------------------------------
 
+int MctsPlanner::search_capacity() const {
+  if (config_.node_capacity > 0) return config_.node_capacity;
+  return config_.max_iterations > 0 ? config_.max_iterations + config_.batch_size + 1 : 20000;
+}
+
 void MctsPlanner::init_root() {
-  int capacity = config_.node_capacity;
-  if (capacity == 0) capacity = config_.max_iterations > 0 ? config_.max_iterations + config_.batch_size + 1 : 20000;
-  tree_.reset(static_cast<int>(tree_agents_.size()), library_.size(), capacity);
+  tree_.reset(static_cast<int>(tree_agents_.size()), library_.size(), search_capacity());
   const int root = tree_.add_node(-1, -1);
   for (size_t j = 0; j < tree_agents_.size(); ++j) {
     const AgentInput& a = situation_->agents[static_cast<size_t>(tree_agents_[j])];
@@ -350,6 +343,77 @@ void MctsPlanner::build_obstacles(int node, int mover) {
   }
 }
 
+bool MctsPlanner::try_reuse(const Situation& s) {
+  if (!prev_valid_ || prev_choice_ < 0 || tree_.size() == 0) return false;
+  std::vector<int> ids;
+  for (int j : tree_agents_) ids.push_back(s.agents[static_cast<size_t>(j)].id);
+  if (ids != prev_ids_) return false;
+  if (std::abs(s.time - (prev_time_ + library_.duration())) > 0.5) return false;
+  if (tree_.node(0).first_edge < 0) return false;
+  auto matches = [&](const AgentNodeState& st, const AgentInput& a) {
+    return (st.position - a.pose.position).norm() <= config_.reuse_position_tolerance &&
+           std::abs(units::wrap_angle(st.heading - a.pose.heading)) <= config_.reuse_heading_tolerance;
+  };
+  int n = tree_.edges(0)[prev_choice_].child;
+  // Walk down through the other tree aircraft's moves, following what they did.
+  while (n >= 0 && tree_.node(n).kind == NodeKind::kOpen && tree_.node(n).mover != 0) {
+    const int j = tree_.node(n).mover;
+    const AgentInput& a = s.agents[static_cast<size_t>(tree_agents_[static_cast<size_t>(j)])];
+    const Edge* e = tree_.edges(n);
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < library_.size(); ++k) {
+      if (e[k].child < 0) continue;
+      const AgentNodeState& st = tree_.states(e[k].child)[j];
+      const double dist = (st.position - a.pose.position).norm();
+      if (matches(st, a) && dist < best_d) {
+        best_d = dist;
+        best = e[k].child;
+      }
+    }
+    n = best;
+  }
+  if (n < 0 || tree_.node(n).kind != NodeKind::kOpen || tree_.node(n).mover != 0) return false;
+  const AgentNodeState* st = tree_.states(n);
+  for (size_t j = 0; j < tree_agents_.size(); ++j) {
+    if (st[j].status != AgentStatus::kFlying || st[j].steps != 1) return false;
+    if (!matches(st[j], s.agents[static_cast<size_t>(tree_agents_[j])])) return false;
+  }
+  spare_.assign_subtree(tree_, n, search_capacity());
+  std::swap(tree_, spare_);
+  // One primitive has been flown: every time in the tree moves one step closer.
+  for (int i = 0; i < tree_.size(); ++i) {
+    for (size_t j = 0; j < tree_agents_.size(); ++j) tree_.states(i)[j].steps = static_cast<int16_t>(tree_.states(i)[j].steps - 1);
+  }
+  // The root is what is observed now.
+  for (size_t j = 0; j < tree_agents_.size(); ++j) {
+    const AgentInput& a = s.agents[static_cast<size_t>(tree_agents_[j])];
+    AgentNodeState& r = tree_.states(0)[j];
+    r = AgentNodeState{};
+    r.position = a.pose.position;
+    r.heading = units::wrap_angle(a.pose.heading);
+    r.airspeed = a.airspeed;
+    r.vertical_rate = a.vertical_rate;
+  }
+  evaluate_values(0);
+  reprune_root();
+  return true;
+}
+
+void MctsPlanner::reprune_root() {
+  const AgentNodeState& st = tree_.states(0)[0];
+  library_.place_all(Pose{st.position, st.heading}, successors_);
+  collect_moves(0);
+  build_obstacles(0, 0);
+  const int conflicts = separation_.prune(st.position, successors_, obstacles_, conflict_.data());
+  Edge* e = tree_.edges(0);
+  for (int a = 0; a < library_.size(); ++a) e[a].pruned = conflict_[static_cast<size_t>(a)];
+  if (conflicts == library_.size()) {
+    tree_.node(0).kind = NodeKind::kTerminal;
+    tree_.node(0).reason = TerminalReason::kLossOfSeparation;
+  }
+}
+
 bool MctsPlanner::expand(int node) {
   Node& nd = tree_.node(node);
   const int m = nd.mover;
@@ -413,7 +477,7 @@ void MctsPlanner::flush_batch() {
   for (int b = 0; b < n; ++b) {
     const int node = batch_nodes_[static_cast<size_t>(b)];
     if (node == 0) continue;  // the root's evaluation is no simulation
-    tree_.node(node).visits = 1;
+    ++tree_.node(node).visits;  // 1 for a new node (a horizon leaf re-opened after reuse keeps its count)
     backup(node);
     ++iterations_;
   }
@@ -448,12 +512,18 @@ void MctsPlanner::undo_virtual_loss(int node) {
 int MctsPlanner::select(int node) {
   const Node& nd = tree_.node(node);
   const Edge* e = tree_.edges(node);
-  const int parent_visits = nd.visits + nd.virtual_visits;
+  // uct_score() written out with sqrt(N(s)) hoisted: this loop is the
+  // search's hottest (252 edges per level of every simulation).
+  const double c1_sqrt_n = config_.c1 * std::sqrt(static_cast<double>(nd.visits + nd.virtual_visits));
+  const double c2 = config_.c2, loss = config_.collision_value;
   int best = -1, ties = 0;
   double best_u = -std::numeric_limits<double>::infinity();
   for (int a = 0; a < library_.size(); ++a) {
-    if (e[a].pruned) continue;
-    const double u = uct_score(e[a], parent_visits, config_.c1, config_.c2, config_.collision_value);
+    const Edge& x = e[a];
+    if (x.pruned) continue;
+    const double n = x.n, vl = x.virtual_loss;
+    const double q = vl > 0.0 ? (n * x.q + vl * loss) / (n + vl) : x.q;
+    const double u = q + c1_sqrt_n * x.p_theta / (n + vl + 1.0) + c2 * x.r;
     if (u > best_u) {
       best_u = u;
       best = a;
@@ -476,9 +546,14 @@ int MctsPlanner::select(int node) {
 Decision MctsPlanner::plan(const Situation& s) {
   const Clock::time_point start = Clock::now();
   fcl_at_start_ = separation_.fcl_queries();
+  const bool may_reuse = prev_valid_;
+  prev_valid_ = false;  // stays false if this decision throws
   prepare(s);
   max_depth_ = 0;
-  init_root();
+  prev_valid_ = may_reuse;
+  reused_ = config_.reuse_tree && try_reuse(s);
+  prev_valid_ = false;
+  if (!reused_) init_root();
   const int root = 0;
   // The wall-time budget is the search's; set-up and the root's evaluation
   // come before it (they are small, except for the first touch of the
@@ -501,6 +576,8 @@ Decision MctsPlanner::plan(const Situation& s) {
       for (;;) {
         Node& nd = tree_.node(n);
         if (is_leaf_kind(nd.kind)) {
+          // After tree reuse the horizon has moved on: old horizon leaves open up.
+          if (nd.kind == NodeKind::kHorizon && tree_.states(n)[nd.mover].steps < max_steps_ && expand(n)) break;
           ++nd.visits;
           backup(n);
           ++iterations_;
@@ -540,7 +617,12 @@ Decision MctsPlanner::plan(const Situation& s) {
     flush_batch();
     if (iterations_ == before) break;  // nothing more can be searched
   }
-  return finish(start);
+  Decision d = finish(start);
+  prev_valid_ = !d.separation_unavoidable;
+  prev_choice_ = d.primitive;
+  prev_time_ = s.time;
+  prev_ids_ = d.tree_agent_ids;
+  return d;
 }
 
 Decision MctsPlanner::finish(const Clock::time_point& start) {
@@ -596,7 +678,7 @@ Decision MctsPlanner::finish(const Clock::time_point& start) {
   d.intent_calls = intent_calls_;
   d.max_depth = max_depth_;
   d.fcl_queries = separation_.fcl_queries() - fcl_at_start_;
-  d.reused_tree = false;
+  d.reused_tree = reused_;
   d.latency_ms = elapsed_ms(start);
   return d;
 }

@@ -26,6 +26,47 @@ void SearchTree::reset(int num_agents, int num_actions, int node_capacity) {
   if (edges_.size() < n * num_actions) edges_.resize(n * num_actions);
 }
 
+void SearchTree::assign_subtree(const SearchTree& src, int src_root, int extra_capacity) {
+  // Breadth-first list of the subtree; `order` doubles as the old -> new map's inverse.
+  std::vector<int> order{src_root};
+  for (size_t i = 0; i < order.size(); ++i) {
+    const Node& nd = src.node(order[i]);
+    if (nd.first_edge < 0) continue;
+    const Edge* e = src.edges(order[i]);
+    for (int a = 0; a < src.num_actions(); ++a) {
+      if (e[a].child >= 0) order.push_back(e[a].child);
+    }
+  }
+  reset(src.num_agents(), src.num_actions(), static_cast<int>(order.size()) + extra_capacity);
+  std::vector<int> new_index(static_cast<size_t>(src.size()), -1);
+  for (size_t i = 0; i < order.size(); ++i) new_index[static_cast<size_t>(order[i])] = static_cast<int>(i);
+  const int16_t depth0 = src.node(src_root).depth;
+  for (size_t i = 0; i < order.size(); ++i) {
+    const int old = order[i];
+    const int ni = size_++;
+    Node nd = src.node(old);
+    nd.parent = i == 0 ? -1 : new_index[static_cast<size_t>(nd.parent)];
+    if (i == 0) nd.action = -1;
+    nd.depth = static_cast<int16_t>(nd.depth - depth0);
+    nd.virtual_visits = 0;
+    std::copy(src.states(old), src.states(old) + num_agents_, states(ni));
+    std::copy(src.values(old), src.values(old) + num_agents_, values(ni));
+    if (nd.first_edge >= 0) {
+      nd.first_edge = blocks_++ * num_actions_;
+      node(ni) = nd;
+      const Edge* from = src.edges(old);
+      Edge* to = edges(ni);
+      for (int a = 0; a < num_actions_; ++a) {
+        to[a] = from[a];
+        to[a].virtual_loss = 0;
+        if (to[a].child >= 0) to[a].child = new_index[static_cast<size_t>(to[a].child)];
+      }
+    } else {
+      node(ni) = nd;
+    }
+  }
+}
+
 int SearchTree::add_node(int parent, int action) {
   if (full()) return -1;
   const int i = size_++;

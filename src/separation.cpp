@@ -64,6 +64,15 @@ SeparationChecker::SeparationChecker(const SeparationConfig& config, const Primi
   fcl_ = std::make_unique<Fcl>(0.5 * config.horizontal);
   fan_radius_ = std::sqrt((library.body_x().square() + library.body_y().square()).maxCoeff());
   fan_z_lo_ = library.body_z().minCoeff();
+  path_length_.resize(static_cast<size_t>(library.size()));
+  for (int i = 0; i < library.size(); ++i) {
+    double len = 0.0;
+    for (int k = 1; k < library.samples(); ++k) {
+      len += std::hypot(library.body_x()(i, k) - library.body_x()(i, k - 1),
+                        library.body_y()(i, k) - library.body_y()(i, k - 1));
+    }
+    path_length_[static_cast<size_t>(i)] = len * (1.0 + 1e-9) + 1e-6;  // never below the true length
+  }
   fan_z_hi_ = library.body_z().maxCoeff();
 }
 
@@ -118,8 +127,9 @@ bool SeparationChecker::conflict(const double* ax, const double* ay, const doubl
     }
     // Bounding circles of the two segments: certainly apart when the centres
     // are further than both half-lengths plus d.
-    const double ha = 0.5 * std::hypot(ax[k + 1] - ax[k], ay[k + 1] - ay[k]);
-    const double hb = 0.5 * std::hypot(bx[k + 1] - bx[k], by[k + 1] - by[k]);
+    const double dax = ax[k + 1] - ax[k], day = ay[k + 1] - ay[k];
+    const double dbx = bx[k + 1] - bx[k], dby = by[k + 1] - by[k];
+    const double ha = 0.5 * std::sqrt(dax * dax + day * day), hb = 0.5 * std::sqrt(dbx * dbx + dby * dby);
     const double mx = 0.5 * (ax[k] + ax[k + 1] - bx[k] - bx[k + 1]);
     const double my = 0.5 * (ay[k] + ay[k + 1] - by[k] - by[k + 1]);
     const double reach = ha + hb + d;
@@ -137,6 +147,9 @@ int SeparationChecker::prune(const Eigen::Vector3d& start, const SuccessorTrajec
   const int n = static_cast<int>(succ.x.cols());
   std::fill(out, out + rows, uint8_t{0});
   if (obstacles.size() == 0) return 0;
+  if (rows != static_cast<int>(path_length_.size())) {
+    throw std::invalid_argument("separation: successors are not from this checker's primitive library");
+  }
   if (obstacles.samples() != n) {
     throw std::invalid_argument("separation: obstacles and successors are on different time grids");
   }
@@ -151,8 +164,16 @@ int SeparationChecker::prune(const Eigen::Vector3d& start, const SuccessorTrajec
       const double lo = start.z() + fan_z_lo_, hi = start.z() + fan_z_hi_;
       if (std::max(lo, obstacles.z_min(o)) - std::min(hi, obstacles.z_max(o)) >= config_.vertical_band) continue;
     }
+    const Eigen::Vector2d& oc = obstacles.center(o);
+    const double orad = obstacles.radius(o);
     for (int i = 0; i < rows; ++i) {
       if (out[i]) continue;
+      // The primitive stays within half its path length of the midpoint of
+      // its ends: a bounding circle that settles most primitives at once.
+      const double mx = 0.5 * (succ.x(i, 0) + succ.x(i, n - 1)) - oc.x();
+      const double my = 0.5 * (succ.y(i, 0) + succ.y(i, n - 1)) - oc.y();
+      const double r = 0.5 * path_length_[static_cast<size_t>(i)] + orad + d;
+      if (mx * mx + my * my >= r * r) continue;
       if (conflict(&succ.x(i, 0), &succ.y(i, 0), &succ.z(i, 0), obstacles.x(o), obstacles.y(o),
                    obstacles.z(o), n)) {
         out[i] = 1;

@@ -74,8 +74,12 @@ struct PlannerConfig {
   // moving now through its constant-velocity motion over that span (so the
   // ego does not count on others yielding). Off: only committed moves count.
   bool check_uncommitted_tree_agents = true;
-  // Keep the subtree under the chosen action when the next situation matches
-  // one of its nodes (see plan()); off in the paper.
+  // Keep the subtree under the last chosen action when the next situation
+  // matches one of its nodes: one primitive later (the caller flew the whole
+  // primitive), same tree aircraft, the other tree aircraft's observed
+  // states matching one of their explored moves and the ego's its predicted
+  // state, within the tolerances. Otherwise (e.g. 10 s decisions with 20 s
+  // primitives) the tree is reset, as in the paper, where reuse is off.
   bool reuse_tree = false;
   double reuse_position_tolerance = 150.0;  // [m]
   double reuse_heading_tolerance = 0.35;    // [rad]
@@ -141,7 +145,10 @@ class MctsPlanner {
   void prepare(const Situation& s);
   void predict_others();
   bool try_reuse(const Situation& s);
+  int search_capacity() const;
   void init_root();
+  // Re-prunes the root's edges against the current picture.
+  void reprune_root();
   int create_child(int parent, int action);
   void evaluate_values(int node);
   // Edges, pruning, p_r; queues the node for p_theta. False when every successor is pruned.
@@ -174,7 +181,6 @@ class MctsPlanner {
   std::vector<int> tree_agents_;   // situation indices, ego first
   std::vector<int> other_agents_;  // situation indices outside the tree
   std::vector<int> tree_slot_;     // situation index -> tree agent index or -1
-  std::vector<int> tree_agent_ids_prev_;
   int max_steps_ = 0;
   double root_time_ = 0.0;
   // Non-tree agents' predicted motion: [other][step][x|y|z][sample].
@@ -197,9 +203,13 @@ class MctsPlanner {
   uint64_t rng_ = 1;
   int iterations_ = 0, leaves_evaluated_ = 0, intent_calls_ = 0, max_depth_ = 0;
   long fcl_at_start_ = 0;
+  // Tree reuse: what the last decision chose, from which picture.
   bool reused_ = false;
-  int reuse_root_ = -1;
-  int last_choice_ = -1;
+  bool prev_valid_ = false;
+  int prev_choice_ = -1;
+  double prev_time_ = 0.0;
+  std::vector<int> prev_ids_;
+  SearchTree spare_;  // the re-rooted subtree is built here, then swapped in
 };
 
 }  // namespace sorts

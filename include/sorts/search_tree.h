@@ -102,6 +102,12 @@ class SearchTree {
   int num_actions() const { return num_actions_; }
   int edge_blocks() const { return blocks_; }
 
+  // Replaces this tree with the subtree of `src` under `src_root` (which
+  // becomes node 0, its parent link cut), renumbering nodes and edge blocks
+  // in breadth-first order; capacity is the subtree's size plus
+  // `extra_capacity`. Used for tree reuse between decisions.
+  void assign_subtree(const SearchTree& src, int src_root, int extra_capacity);
+
   // New node, its agent states copied from `parent` (none for the root).
   // Returns -1 when the tree is full.
   int add_node(int parent, int action);

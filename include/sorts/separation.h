@@ -14,8 +14,9 @@
 // (~60 m at 120 kt), which errs on the safe side.
 //
 // Speed. Before FCL is asked, cheap tests settle almost every pair: the
-// bounding circle of the whole successor fan against the obstacle's, per
-// segment the bounding circles of the two segments (certainly apart), and
+// bounding circle of the whole successor fan against the obstacle's, then
+// of each primitive (half its path length around the midpoint of its ends),
+// per segment the bounding circles of the two segments (certainly apart), and
 // the distance at equal sample times (certainly in conflict, since the
 // segment distance can only be smaller). FCL only sees the ambiguous band,
 // and its answer decides; the cheap tests never change the result.
@@ -103,6 +104,7 @@ class SeparationChecker {
   SeparationConfig config_;
   double fan_radius_ = 0.0;  // max horizontal distance any primitive reaches from its start
   double fan_z_lo_ = 0.0, fan_z_hi_ = 0.0;
+  std::vector<double> path_length_;  // horizontal path length of each primitive [m]
   long fcl_queries_ = 0;
   struct Fcl;
   std::unique_ptr<Fcl> fcl_;  // FCL shapes, reused for every query

@@ -344,3 +344,92 @@ TEST(MctsPlanner, ClosedLoopHeadOnAircraftKeepSeparation) {
   // They pass each other rather than turning back.
   EXPECT_GT(ac[0].pose.position.x(), ac[1].pose.position.x());
 }
+
+TEST(MctsPlanner, AircraftOutsideTheTreeConstrainThroughTheirPredictedMotion) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 50;
+  sorts::Situation s;
+  s.agents.push_back(fixtures::straight_agent(1, {0, 3000, 700}, 0.0, 40.0, 0, true));
+  // Parallel traffic 670 m off: closest approach now, the tree's second aircraft.
+  s.agents.push_back(fixtures::straight_agent(2, {600, 2700, 700}, 0.0, 40.0, 0, false));
+  // A crosser from the north with a later closest approach: outside the tree.
+  s.agents.push_back(fixtures::straight_agent(3, {900, 4200, 700}, -u::kPi / 2, 50.0, 0, false));
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  const sorts::Decision d = planner.plan(s);
+  ASSERT_EQ(d.tree_agent_ids, (std::vector<int>{1, 2}));
+  // Expected root pruning: against both aircraft flying straight on.
+  sorts::SeparationChecker checker(c.separation, L());
+  sorts::SuccessorTrajectories succ;
+  L().place_all(s.agents[0].pose, succ);
+  sorts::ObstacleSet obstacles;
+  obstacles.reset(L().samples());
+  for (int i : {1, 2}) {
+    const auto& a = s.agents[static_cast<size_t>(i)];
+    double* x = obstacles.add_x();
+    sorts::constant_velocity_samples(L(), a.pose.position, a.pose.heading, a.airspeed, 0.0, 0.0, x,
+                                     obstacles.last_y(), obstacles.last_z());
+    obstacles.finish_last();
+  }
+  std::vector<uint8_t> expected(static_cast<size_t>(L().size()));
+  const int n = checker.prune(s.agents[0].pose.position, succ, obstacles, expected.data());
+  EXPECT_EQ(d.root_pruned, n);
+  for (int a = 0; a < L().size(); ++a) EXPECT_EQ(planner.tree().edges(0)[a].pruned, expected[static_cast<size_t>(a)]);
+  // Without the crosser fewer branches go.
+  sorts::Situation two = s;
+  two.agents.pop_back();
+  EXPECT_LT(planner.plan(two).root_pruned, n);
+  // The most-likely-intent prediction asks the intent model for the crosser's moves.
+  c.other_prediction = sorts::OtherAgentsPrediction::kMostLikelyIntent;
+  sorts::MctsPlanner intent_planner(c, L(), A(), m.value, m.reference, m.intent);
+  const long calls_before = m.intent.calls();
+  const sorts::Decision di = intent_planner.plan(s);
+  EXPECT_EQ(di.intent_calls, m.intent.calls() - calls_before);
+  EXPECT_GE(di.intent_calls, 6 + 1);  // one per predicted step, then the search's
+  EXPECT_GE(di.primitive, 0);
+}
+
+TEST(MctsPlanner, ReusesTheSubtreeWhenTheNextPictureMatches) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 300;
+  c.reuse_tree = true;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  sorts::Situation s;
+  s.agents.push_back(fixtures::straight_agent(1, {-6000, 3000, 700}, 0.0, 50.0, 0, true));
+  s.agents.push_back(fixtures::straight_agent(2, {6000, 3000, 700}, u::kPi, 50.0, 1, false));
+  const sorts::Decision first = planner.plan(s);
+  EXPECT_FALSE(first.reused_tree);
+  // Both fly a whole primitive: the ego its decision, the other its most
+  // explored reply in the tree.
+  const sorts::SearchTree& t = planner.tree();
+  const int after_ego = t.edges(0)[first.primitive].child;
+  ASSERT_GE(after_ego, 0);
+  int reply = -1, most = -1;
+  for (int a = 0; a < L().size(); ++a) {
+    if (t.edges(after_ego)[a].n > most) {
+      most = t.edges(after_ego)[a].n;
+      reply = a;
+    }
+  }
+  const int carried = t.node(t.edges(after_ego)[reply].child).visits;
+  ASSERT_GT(carried, 1);
+  sorts::Situation next = s;
+  fixtures::fly(next.agents[0], first.primitive, 20.0, nullptr);
+  fixtures::fly(next.agents[1], reply, 20.0, nullptr);
+  next.time = 20.0;
+  const sorts::Decision second = planner.plan(next);
+  EXPECT_TRUE(second.reused_tree);
+  EXPECT_EQ(planner.tree().node(0).visits, carried + second.iterations);
+  EXPECT_GE(second.primitive, 0);
+  for (int i = 0; i < planner.tree().size(); ++i) EXPECT_GE(planner.tree().states(i)[0].steps, 0);
+  // A picture 10 s on (half a primitive) matches nothing: a fresh tree.
+  sorts::Situation half = next;
+  half.time = 30.0;
+  EXPECT_FALSE(planner.plan(half).reused_tree);
+  // Reuse off: always fresh.
+  c.reuse_tree = false;
+  sorts::MctsPlanner fresh(c, L(), A(), m.value, m.reference, m.intent);
+  fresh.plan(s);
+  EXPECT_FALSE(fresh.plan(next).reused_tree);
+}
