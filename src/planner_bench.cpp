@@ -41,6 +41,7 @@ sorts::AgentInput agent(int id, double x, double y, double z, double heading_deg
 struct Named {
   std::string name;
   sorts::Situation situation;
+  bool all_in_tree = false;
 };
 
 std::vector<Named> situations(const sorts::Airport& airport) {
@@ -53,13 +54,17 @@ std::vector<Named> situations(const sorts::Airport& airport) {
   const sorts::AgentInput straight_in = agent(3, -6000, 300, pattern + 100, 0, 100, 0, false);
   // Crossing traffic from the north, heading south through the pattern.
   const sorts::AgentInput crossing = agent(4, 1500, 7000, pattern + 50, -90, 110, 1, false);
-  std::vector<Named> out(3);
+  std::vector<Named> out(4);
   out[0].name = "entry_vs_downwind";
   out[0].situation.agents = {ego, downwind};
   out[1].name = "entry_downwind_straight_in";
   out[1].situation.agents = {ego, downwind, straight_in};
   out[2].name = "entry_downwind_straight_in_crossing";
   out[2].situation.agents = {ego, downwind, straight_in, crossing};
+  // The same four with every aircraft in the tree (TreeAgentsRule::kAll).
+  out[3] = out[2];
+  out[3].name = "entry_downwind_straight_in_crossing_all_in_tree";
+  out[3].all_in_tree = true;
   return out;
 }
 
@@ -119,7 +124,9 @@ int main(int argc, char** argv) {
        << "}, \"situations\": [";
     bool first = true;
     for (const Named& n : situations(airport)) {
-      sorts::MctsPlanner planner(config, library, airport, value, reference, intent);
+      sorts::PlannerConfig c = config;
+      if (n.all_in_tree) c.tree_agents = sorts::TreeAgentsRule::kAll;
+      sorts::MctsPlanner planner(c, library, airport, value, reference, intent);
       sorts::BaselinePlanner baseline(sorts::BaselineConfig{}, library, airport, reference, intent);
       planner.plan(n.situation);  // warm-up: first-touch of the tree's memory
       std::vector<double> latency, baseline_latency;
@@ -140,7 +147,8 @@ int main(int argc, char** argv) {
         baseline_latency.push_back(baseline.plan(s).latency_ms);
       }
       js << (first ? "" : ", ") << "{\"name\": \"" << n.name << "\", \"agents\": " << n.situation.agents.size()
-         << ", \"tree_agents\": " << tree_agents << ", \"sims_per_s_standin\": " << sims / search_s
+         << ", \"tree_agents\": " << tree_agents << ", \"tree_rule\": \""
+         << (n.all_in_tree ? "all" : "ego_and_closest_by_tcpa") << "\"" << ", \"sims_per_s_standin\": " << sims / search_s
          << ", \"leaves_per_s_standin\": " << leaves / search_s
          << ", \"latency_ms_median\": " << percentile(latency, 0.5)
          << ", \"latency_ms_p95\": " << percentile(latency, 0.95) << ", \"iterations_per_decision\": "

@@ -433,3 +433,30 @@ TEST(MctsPlanner, ReusesTheSubtreeWhenTheNextPictureMatches) {
   fresh.plan(s);
   EXPECT_FALSE(fresh.plan(next).reused_tree);
 }
+
+TEST(MctsPlanner, WhenEveryActionLosesSeparationItFliesTheLeastBadOne) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 100;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  sorts::Situation s;
+  s.agents.push_back(fixtures::straight_agent(1, {0, 3000, 700}, 0.0, 50.0, 0, true));
+  s.agents.push_back(fixtures::straight_agent(2, {300, 3000, 700}, u::kPi, 50.0, 0, false));  // 300 m ahead
+  const sorts::Decision d = planner.plan(s);
+  EXPECT_TRUE(d.separation_unavoidable);
+  EXPECT_EQ(d.root_pruned, L().size());
+  EXPECT_EQ(d.iterations, 0);
+  ASSERT_GE(d.primitive, 0);
+  // It is the primitive that keeps the largest minimum distance to the other flying straight on.
+  auto closest = [&](int id) {
+    double best = 1e18;
+    for (int k = 0; k < L().samples(); ++k) {
+      const sorts::Pose p = sorts::primitive_pose_at(L(), id, s.agents[0].pose, L().sample_time(k));
+      const Eigen::Vector3d q = s.agents[1].pose.position + L().sample_time(k) * Eigen::Vector3d(-50.0, 0.0, 0.0);
+      best = std::min(best, horizontal_distance(p.position, q));
+    }
+    return best;
+  };
+  const double chosen = closest(d.primitive);
+  for (int a = 0; a < L().size(); ++a) EXPECT_LE(closest(a), chosen + 1e-6);
+}
