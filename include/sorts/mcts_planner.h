@@ -128,7 +128,9 @@ class MctsPlanner {
   ~MctsPlanner();
 
   // One decision. Throws std::invalid_argument for a bad situation (see
-  // validate_situation), std::runtime_error when an evaluator fails.
+  // validate_situation), std::runtime_error when an evaluator returns a
+  // negative or non-finite number; evaluators' own exceptions pass through.
+  // The planner stays usable after any of them.
   Decision plan(const Situation& situation);
 
   const PlannerConfig& config() const { return config_; }

@@ -460,3 +460,113 @@ TEST(MctsPlanner, WhenEveryActionLosesSeparationItFliesTheLeastBadOne) {
   const double chosen = closest(d.primitive);
   for (int a = 0; a < L().size(); ++a) EXPECT_LE(closest(a), chosen + 1e-6);
 }
+
+namespace {
+
+// Wraps the stand-in and keeps a copy of every node it was asked about.
+class RecordingIntent : public sorts::IntentModel {
+ public:
+  explicit RecordingIntent(sorts::IntentModel& inner) : inner_(inner) {}
+  int history_length() const override { return inner_.history_length(); }
+  void predict(const sorts::IntentBatch& batch, Eigen::Ref<sorts::PrimitiveRows> out) override {
+    batches.push_back(batch);
+    inner_.predict(batch, out);
+  }
+  std::vector<sorts::IntentBatch> batches;
+
+ private:
+  sorts::IntentModel& inner_;
+};
+
+class NanIntent : public sorts::IntentModel {
+ public:
+  int history_length() const override { return 11; }
+  void predict(const sorts::IntentBatch&, Eigen::Ref<sorts::PrimitiveRows> out) override {
+    out.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+};
+
+}  // namespace
+
+TEST(MctsPlanner, IntentHistoriesAreTheTrackThenTheTreePath) {
+  Models m;
+  RecordingIntent intent(m.intent);
+  sorts::PlannerConfig c;
+  c.max_iterations = 3;
+  c.batch_size = 1;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, intent);
+  sorts::Situation s;
+  s.time = 100.0;
+  s.agents.push_back(fixtures::straight_agent(1, {-6000, 3000, 700}, 0.0, 50.0, 0, true, 15));
+  s.agents.push_back(fixtures::straight_agent(2, {6000, 3000, 700}, u::kPi, 50.0, 1, false, 4));
+  planner.plan(s);
+  ASSERT_GE(intent.batches.size(), 3u);
+  const int T = m.intent.history_length();
+  // Root: the ego moves; both tracks are the real ones (the short one
+  // extended backwards at its observed velocity).
+  const sorts::IntentBatch& root = intent.batches[0];
+  ASSERT_EQ(root.size(), 1);
+  EXPECT_EQ(root.mover[0], 0);
+  EXPECT_EQ(root.goals, (std::vector<int>{0, 1}));
+  for (int j = 0; j < T; ++j) {
+    const Eigen::Vector3d ego = s.agents[0].history[static_cast<size_t>(15 - T + j)];
+    const Eigen::Vector3d other = s.agents[1].pose.position - (T - 1 - j) * Eigen::Vector3d(-50.0, 0.0, 0.0);
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_NEAR(root.sample(0, 0, j)[d], ego[d], 1e-9);
+      EXPECT_NEAR(root.sample(0, 1, j)[d], other[d], 1e-9);
+    }
+  }
+  // Depth 2: the ego moves again, 20 s later; its track ends with the
+  // primitive it flew in the tree, sampled at 1 Hz.
+  const sorts::SearchTree& t = planner.tree();
+  int depth2 = -1;
+  for (int i = 0; i < t.size(); ++i) {
+    if (t.node(i).depth == 2) depth2 = i;
+  }
+  ASSERT_GE(depth2, 0);
+  const int depth1 = t.node(depth2).parent;
+  const int ego_move = t.node(depth1).action;
+  const sorts::IntentBatch& b2 = intent.batches[2];
+  EXPECT_EQ(b2.mover[0], 0);
+  for (int j = 0; j < T; ++j) {
+    const double at = 20.0 - (T - 1 - j);
+    const Eigen::Vector3d p = sorts::primitive_pose_at(L(), ego_move, s.agents[0].pose, at).position;
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(b2.sample(0, 0, j)[d], p[d], 1e-6);
+  }
+}
+
+TEST(MctsPlanner, AnotherTreeAircraftThatLandsStopsMoving) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 300;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  sorts::Situation s;
+  s.agents.push_back(fixtures::straight_agent(1, {-2000, 3000, 700}, 0.0, 50.0, 0, true));
+  // On short final for 08, a descending primitive away from the goal region.
+  s.agents.push_back(fixtures::straight_agent(2, {-2000, 0, A().field_elevation + 260.0}, 0.0, u::knots(80), 0, false));
+  planner.plan(s);
+  const sorts::SearchTree& t = planner.tree();
+  int landed = 0;
+  for (int i = 1; i < t.size(); ++i) {
+    if (t.states(i)[1].status != sorts::AgentStatus::kReachedGoal) continue;
+    ++landed;
+    EXPECT_EQ(t.values(i)[1], static_cast<float>(c.goal_value));
+    if (t.node(i).kind == sorts::NodeKind::kOpen) EXPECT_EQ(t.node(i).mover, 0);  // only the ego moves on
+  }
+  EXPECT_GT(landed, 0);
+}
+
+TEST(MctsPlanner, EvaluatorFailuresAreReported) {
+  Models m;
+  NanIntent nan;
+  sorts::MctsPlanner planner(sorts::PlannerConfig{}, L(), A(), m.value, m.reference, nan);
+  try {
+    planner.plan(single(entry_ego()));
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("intent model returned"), std::string::npos) << e.what();
+  }
+  sorts::standin::PolylineReferenceModel empty;  // no path for anyone
+  sorts::MctsPlanner no_paths(sorts::PlannerConfig{}, L(), A(), m.value, empty, m.intent);
+  EXPECT_THROW(no_paths.plan(single(entry_ego())), std::out_of_range);
+}
