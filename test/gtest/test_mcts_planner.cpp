@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <vector>
 
@@ -569,4 +570,44 @@ TEST(MctsPlanner, EvaluatorFailuresAreReported) {
   sorts::standin::PolylineReferenceModel empty;  // no path for anyone
   sorts::MctsPlanner no_paths(sorts::PlannerConfig{}, L(), A(), m.value, empty, m.intent);
   EXPECT_THROW(no_paths.plan(single(entry_ego())), std::out_of_range);
+}
+
+TEST(MctsPlanner, ClosedLoopThreeConvergingAircraftKeepSeparation) {
+  sorts::standin::AnalyticIntentModel intent(L(), A(), 11, 500.0, 0.0);
+  sorts::standin::ConstantValueModel value(0.5);
+  sorts::standin::PolylineReferenceModel reference;
+  sorts::PlannerConfig c;
+  c.max_iterations = 400;
+  const Eigen::Vector3d centre(0.0, 3000.0, 700.0);
+  std::vector<sorts::AgentInput> ac;
+  std::vector<std::unique_ptr<sorts::MctsPlanner>> planners;
+  for (int i = 0; i < 3; ++i) {
+    // Three aircraft 6 km from a common point, 120 degrees apart, all heading for it and beyond.
+    const double bearing = u::deg(90.0 + 120.0 * i);
+    const Eigen::Vector3d dir(std::cos(bearing), std::sin(bearing), 0.0);
+    ac.push_back(fixtures::straight_agent(i + 1, centre + 6000.0 * dir, bearing + u::kPi, u::knots(100), 0, false));
+    reference.set_agent_path(i + 1, {centre + 12000.0 * dir, centre - 12000.0 * dir});
+    planners.push_back(std::make_unique<sorts::MctsPlanner>(c, L(), A(), value, reference, intent));
+  }
+  std::vector<std::vector<Eigen::Vector3d>> traces(3);
+  for (int step = 0; step < 24; ++step) {
+    std::vector<int> choice(3);
+    for (int i = 0; i < 3; ++i) {
+      sorts::Situation s;
+      s.time = 10.0 * step;
+      s.agents = ac;
+      s.agents[static_cast<size_t>(i)].is_ego = true;
+      choice[static_cast<size_t>(i)] = planners[static_cast<size_t>(i)]->plan(s).primitive;
+    }
+    for (int i = 0; i < 3; ++i) fixtures::fly(ac[static_cast<size_t>(i)], choice[static_cast<size_t>(i)], 10.0, &traces[static_cast<size_t>(i)]);
+  }
+  double min_d = 1e18;
+  for (size_t k = 0; k < traces[0].size(); ++k) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = i + 1; j < 3; ++j) {
+        min_d = std::min(min_d, horizontal_distance(traces[static_cast<size_t>(i)][k], traces[static_cast<size_t>(j)][k]));
+      }
+    }
+  }
+  EXPECT_GT(min_d, 500.0);
 }
