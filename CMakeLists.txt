@@ -46,7 +46,8 @@ add_library(sorts_core STATIC
   src/separation.cpp
   src/search_tree.cpp
   src/mcts_planner.cpp
-  src/baseline_planner.cpp)
+  src/baseline_planner.cpp
+  src/planner_config_yaml.cpp)
 target_include_directories(sorts_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(sorts_core PUBLIC yaml-cpp fcl)
 set_target_properties(sorts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -96,7 +97,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_airport sorts_core gtest_main)
   target_compile_definitions(test_airport PRIVATE ${SORTS_TEST_DEFS})
 
-  foreach(t test_search_tree test_separation test_tcpa test_mcts_planner test_baseline_planner)
+  foreach(t test_search_tree test_separation test_tcpa test_mcts_planner test_baseline_planner
+            test_planner_config)
     catkin_add_gtest(${t} test/gtest/${t}.cpp)
     target_link_libraries(${t} sorts_standins sorts_core gtest_main)
     target_compile_definitions(${t} PRIVATE ${SORTS_TEST_DEFS})

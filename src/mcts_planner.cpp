@@ -40,6 +40,8 @@ void validate_config(const PlannerConfig& c) {
   if (c.batch_size < 1) bad("batch_size must be >= 1");
   if (!std::isfinite(c.horizon_s) || c.horizon_s <= 0.0) bad("horizon_s must be positive");
   if (c.node_capacity < 0) bad("node_capacity must be >= 0");
+  if (!std::isfinite(c.decision_interval_s) || c.decision_interval_s <= 0.0) bad("decision_interval_s must be positive");
+  if (!std::isfinite(c.separation.horizontal) || c.separation.horizontal <= 0.0) bad("separation must be positive");
   if (!std::isfinite(c.tcpa_threat_distance) || c.tcpa_threat_distance < 0.0) bad("tcpa_threat_distance must be >= 0");
   if (!std::isfinite(c.goal_value) || !std::isfinite(c.collision_value) || !std::isfinite(c.boundary_value)) {
     bad("terminal values must be finite");

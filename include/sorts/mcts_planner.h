@@ -36,6 +36,7 @@
 #include "sorts/search_tree.h"
 #include "sorts/separation.h"
 #include "sorts/situation.h"
+#include "sorts/units.h"
 
 namespace sorts {
 
@@ -63,6 +64,10 @@ struct PlannerConfig {
   // predicted motion says little, and the cost map already encodes where
   // traffic goes, so deeper plies buy little for what they cost.
   double horizon_s = 120.0;
+  // For the caller (node, simulation): how long a decision is flown before
+  // planning again. 10 s, the paper's planHorizon: half a primitive, so the
+  // ego reacts twice per primitive length. The search does not use it.
+  double decision_interval_s = 10.0;
   SeparationConfig separation;
   uint64_t seed = 1;
   TreeAgentsRule tree_agents = TreeAgentsRule::kEgoAndClosestByTcpa;
@@ -82,7 +87,7 @@ struct PlannerConfig {
   // primitives) the tree is reset, as in the paper, where reuse is off.
   bool reuse_tree = false;
   double reuse_position_tolerance = 150.0;  // [m]
-  double reuse_heading_tolerance = 0.35;    // [rad]
+  double reuse_heading_tolerance = units::deg(20.0);  // [rad]
   // Most nodes one search may create; 0: max_iterations + batch_size + 1, or
   // 20000 for a wall-time-only budget.
   int node_capacity = 0;

@@ -1,0 +1,31 @@
+# The SoRTS planner and the baseline (C++: sorts::load_planner_config /
+# load_baseline_config). Every key is optional; unknown keys are errors.
+# Units are in the key names.
+planner:
+  c1: 2.0                         # weight of S (intent prior exploration), paper
+  c2: 5.0                         # weight of R (reference path), paper
+  max_iterations: 1000            # simulations per decision (0: wall time only)
+  max_wall_ms: 0.0                # anytime limit on the search (0: none)
+  batch_size: 16                  # new leaves per intent-model call (virtual loss)
+  horizon_s: 120.0                # tree depth limit: 6 primitives of 20 s per aircraft
+  decision_interval_s: 10.0       # the caller flies a decision this long (paper: planHorizon 10 s)
+  separation_horizontal_m: 500.0  # loss of separation below this (paper's metric)
+  separation_vertical_band_m: 0.0 # > 0: pairs further apart vertically are separated; 0: off
+  seed: 1                         # breaks exact UCT ties; same seed, same decision
+  tree_agents: ego_and_closest_by_tcpa   # or: all (up to 8 aircraft in the tree)
+  tcpa_threat_distance_m: 1000.0  # closest approach within this: a threat for the TCPA rule
+  other_prediction: constant_velocity    # or: most_likely_intent (aircraft outside the tree)
+  check_uncommitted_tree_agents: true    # tree aircraft not yet moved over a span fly straight on in checks
+  reuse_tree: false               # keep the subtree under the decision when the next picture matches
+  reuse_position_tolerance_m: 150.0
+  reuse_heading_tolerance_deg: 20.0
+  node_capacity: 0                # 0: from the budget
+  goal_value: 2.0                 # above every cost-map value (those are in [0, 1])
+  collision_value: -1.0
+  boundary_value: -1.0
+
+baseline:
+  lambda: 0.3                     # a = argmax lambda p_r + (1 - lambda) p_theta (paper)
+  prune_separation: false         # drop actions that lose separation with traffic flying straight on
+  separation_horizontal_m: 500.0
+  separation_vertical_band_m: 0.0

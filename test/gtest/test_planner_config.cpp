@@ -1,0 +1,74 @@
+// config/planner.yaml: the committed file holds the code's defaults, and
+// malformed files name the source and the key.
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sorts/planner_config_yaml.h"
+
+namespace {
+const std::string kFile = std::string(SORTS_SOURCE_DIR) + "/config/planner.yaml";
+
+void expect_error(const std::string& yaml, const std::string& words) {
+  try {
+    sorts::planner_config_from_yaml(yaml, "test.yaml");
+    ADD_FAILURE() << "no error for " << yaml;
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("test.yaml"), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+
+TEST(PlannerConfigYaml, CommittedFileHoldsTheDefaults) {
+  const sorts::PlannerConfig c = sorts::load_planner_config(kFile);
+  const sorts::PlannerConfig d;
+  EXPECT_EQ(c.c1, d.c1);
+  EXPECT_EQ(c.c2, d.c2);
+  EXPECT_EQ(c.max_iterations, d.max_iterations);
+  EXPECT_EQ(c.max_wall_ms, d.max_wall_ms);
+  EXPECT_EQ(c.batch_size, d.batch_size);
+  EXPECT_EQ(c.horizon_s, d.horizon_s);
+  EXPECT_EQ(c.decision_interval_s, d.decision_interval_s);
+  EXPECT_EQ(c.separation.horizontal, d.separation.horizontal);
+  EXPECT_FALSE(c.separation.vertical_band_enabled());
+  EXPECT_EQ(c.seed, d.seed);
+  EXPECT_EQ(c.tree_agents, d.tree_agents);
+  EXPECT_EQ(c.tcpa_threat_distance, d.tcpa_threat_distance);
+  EXPECT_EQ(c.other_prediction, d.other_prediction);
+  EXPECT_EQ(c.check_uncommitted_tree_agents, d.check_uncommitted_tree_agents);
+  EXPECT_EQ(c.reuse_tree, d.reuse_tree);
+  EXPECT_EQ(c.reuse_position_tolerance, d.reuse_position_tolerance);
+  EXPECT_NEAR(c.reuse_heading_tolerance, d.reuse_heading_tolerance, 1e-12);
+  EXPECT_EQ(c.node_capacity, d.node_capacity);
+  EXPECT_EQ(c.goal_value, d.goal_value);
+  EXPECT_EQ(c.collision_value, d.collision_value);
+  EXPECT_EQ(c.boundary_value, d.boundary_value);
+  const sorts::BaselineConfig b = sorts::load_baseline_config(kFile);
+  EXPECT_EQ(b.lambda, sorts::BaselineConfig{}.lambda);
+  EXPECT_EQ(b.prune_separation, sorts::BaselineConfig{}.prune_separation);
+}
+
+TEST(PlannerConfigYaml, ReadsChoicesAndRosparamStyleMaps) {
+  const sorts::PlannerConfig c = sorts::planner_config_from_yaml(
+      "tree_agents: all\nother_prediction: most_likely_intent\nseparation_vertical_band_m: 300\nbatch_size: 4\n",
+      "rosparam");
+  EXPECT_EQ(c.tree_agents, sorts::TreeAgentsRule::kAll);
+  EXPECT_EQ(c.other_prediction, sorts::OtherAgentsPrediction::kMostLikelyIntent);
+  EXPECT_TRUE(c.separation.vertical_band_enabled());
+  EXPECT_EQ(c.separation.vertical_band, 300.0);
+  EXPECT_EQ(c.batch_size, 4);
+  EXPECT_EQ(c.c1, 2.0);  // absent keys keep their defaults
+}
+
+TEST(PlannerConfigYaml, BadFilesNameTheKey) {
+  expect_error("planner:\n  c3: 1.0\n", "planner.c3 is not a known key");
+  expect_error("planner:\n  c1: fast\n", "planner.c1 has the wrong type");
+  expect_error("planner:\n  tree_agents: some\n", "planner.tree_agents must be one of");
+  expect_error("planner:\n  batch_size: 0\n", "batch_size must be >= 1");
+  expect_error("planner: [1, 2]\n", "'planner' is not a map");
+  expect_error("planner:\n  c1: [\n", "not valid YAML");
+  EXPECT_THROW(sorts::load_planner_config("/nonexistent/planner.yaml"), std::runtime_error);
+  EXPECT_THROW(sorts::baseline_config_from_yaml("baseline:\n  lambda: 2\n", "b.yaml"), std::runtime_error);
+}
