@@ -77,7 +77,9 @@ install(TARGETS sorts_core
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS planner_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
-install(DIRECTORY include/sorts/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+# The stand-in evaluators are for tests and the benchmark only: not installed.
+install(DIRECTORY include/sorts/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+  PATTERN "standin_models.h" EXCLUDE)
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # Nodes keep `#!/usr/bin/env python3` so they run on the interpreter first on
 # PATH: the project's venv (Debian's python3 plus torch), see the Makefile.
