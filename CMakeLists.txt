@@ -13,6 +13,8 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(ZLIB REQUIRED)
+# FCL (Debian libfcl-dev) for the planner's separation checks.
+find_package(fcl REQUIRED)
 # catkin sets PYTHON_VERSION; tell pybind11 to use the same interpreter explicitly.
 set(PYBIND11_PYTHON_VERSION ${PYTHON_VERSION})
 find_package(pybind11 REQUIRED)
@@ -64,10 +66,29 @@ add_library(sorts_core STATIC
   src/airport.cpp
   src/config_yaml.cpp
   src/reference_path.cpp
-  src/cost_map.cpp)
+  src/cost_map.cpp
+  src/situation.cpp
+  src/trajectory.cpp
+  src/tcpa.cpp
+  src/separation.cpp
+  src/search_tree.cpp
+  src/mcts_planner.cpp
+  src/baseline_planner.cpp
+  src/planner_config_yaml.cpp)
 target_include_directories(sorts_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
-target_link_libraries(sorts_core PUBLIC yaml-cpp ZLIB::ZLIB)
+target_link_libraries(sorts_core PUBLIC yaml-cpp ZLIB::ZLIB fcl)
 set_target_properties(sorts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Fixture-grade analytic evaluators (intent, value, polyline reference) for the
+# planner's tests and benchmark; not installed, not the project's models.
+add_library(sorts_standins STATIC src/standin_models.cpp)
+target_link_libraries(sorts_standins PUBLIC sorts_core)
+
+# The planner benchmark: prints one JSON object (simulations/s, latency) for
+# fixed 2-, 3- and 4-aircraft situations with the stand-in evaluators.
+add_executable(planner_bench src/planner_bench.cpp)
+target_link_libraries(planner_bench sorts_standins sorts_core)
+target_compile_definitions(planner_bench PRIVATE SORTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ---- sorts._core: the core seen from Python --------------------------------------
 # Built into the devel space's Python package (for tests from the build tree)
@@ -81,8 +102,11 @@ set_target_properties(_core PROPERTIES
 install(TARGETS sorts_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS planner_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
-install(DIRECTORY include/sorts/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+# The stand-in evaluators are for tests and the benchmark only: not installed.
+install(DIRECTORY include/sorts/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+  PATTERN "standin_models.h" EXCLUDE)
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # Nodes keep `#!/usr/bin/env python3` so they run on the interpreter first on
 # PATH: the project's venv (Debian's python3 plus torch), see the Makefile.
@@ -113,6 +137,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_cost_map test/gtest/test_cost_map.cpp)
   target_link_libraries(test_cost_map sorts_core gtest_main)
   target_compile_definitions(test_cost_map PRIVATE ${SORTS_TEST_DEFS})
+
+  foreach(t test_search_tree test_separation test_tcpa test_mcts_planner test_baseline_planner
+            test_planner_config)
+    catkin_add_gtest(${t} test/gtest/${t}.cpp)
+    target_link_libraries(${t} sorts_standins sorts_core gtest_main)
+    target_compile_definitions(${t} PRIVATE ${SORTS_TEST_DEFS})
+  endforeach()
 
   add_rostest(test/rostest/airport_markers.test)
   add_rostest(test/rostest/flight_sim_scripted.test)
