@@ -1,0 +1,159 @@
+"""The paper's self-play metrics, as pure functions of tracks.
+
+Definitions (also in the README):
+
+* closest approach of an aircraft: the smallest horizontal distance to any
+  other aircraft at the same instant while both were in the episode [m];
+* time below d: seconds during which that distance was below the separation d;
+* reference error (successful aircraft only), two variants:
+  - ``closest``: the mean, over the executed 1 Hz samples, of the horizontal
+    distance to the closest point of the reference path (a polyline) [km];
+    the primary metric: it does not depend on speed or timing;
+  - ``index_aligned``: executed and reference paths both resampled to the same
+    number of points evenly spaced in arc length, then the mean horizontal
+    distance between points of the same index [km]; close to what the
+    paper's code computes (point i of one path against point i of the other);
+* rates: fractions of aircraft, with Wilson 95 % intervals; means of
+  continuous figures with t-based 95 % intervals.
+"""
+
+import math
+
+import numpy as np
+
+
+def pairwise_horizontal(tracks):
+    """Tracks {id: (t (N,), xyz (N, 3))} sampled on shared instants ->
+    (times (T,), ids, horizontal distances (T, n, n) [m]); NaN where either
+    aircraft is absent, and on the diagonal."""
+    ids = sorted(tracks)
+    times = np.unique(np.concatenate([np.asarray(tracks[i][0], dtype=float) for i in ids])) if ids else np.zeros(0)
+    pos = np.full((len(times), len(ids), 2), np.nan)
+    for k, i in enumerate(ids):
+        t, xyz = tracks[i]
+        idx = np.searchsorted(times, np.asarray(t, dtype=float))
+        pos[idx, k] = np.asarray(xyz, dtype=float)[:, :2]
+    diff = pos[:, :, None, :] - pos[:, None, :, :]
+    dist = np.sqrt(np.sum(diff * diff, axis=-1))
+    for k in range(len(ids)):
+        dist[:, k, k] = np.nan
+    return times, ids, dist
+
+
+def separation_figures(tracks, separation):
+    """{id: {"closest_approach_m", "time_below_d_s"}} over shared instants.
+    Time below d counts the sample interval (the median spacing of the
+    instants) for every instant whose nearest other aircraft is closer than d."""
+    times, ids, dist = pairwise_horizontal(tracks)
+    dt = float(np.median(np.diff(times))) if len(times) > 1 else 0.0
+    out = {}
+    for k, i in enumerate(ids):
+        with np.errstate(invalid="ignore"):
+            nearest = np.nanmin(np.where(np.isnan(dist[:, k, :]), np.inf, dist[:, k, :]), axis=1)
+        nearest = nearest[np.isfinite(nearest)]
+        # None when it never shared the sky with anyone.
+        out[i] = {"closest_approach_m": float(nearest.min()) if len(nearest) else None,
+                  "time_below_d_s": float(np.sum(nearest < separation) * dt)}
+    return out
+
+
+def _point_segment_distances(points, path):
+    """Horizontal distance from each point (N, 2) to a polyline (M, 2)."""
+    a, b = path[:-1], path[1:]
+    seg = b - a
+    length2 = np.maximum(np.sum(seg * seg, axis=1), 1e-12)
+    rel = points[:, None, :] - a[None, :, :]
+    u = np.clip(np.sum(rel * seg[None], axis=2) / length2[None], 0.0, 1.0)
+    closest = a[None] + u[..., None] * seg[None]
+    return np.min(np.linalg.norm(points[:, None, :] - closest, axis=2), axis=1)
+
+
+def resample_by_arc_length(xy, n):
+    """n points evenly spaced in arc length along a polyline (M, 2)."""
+    xy = np.asarray(xy, dtype=float)
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))])
+    if s[-1] <= 0.0:
+        return np.repeat(xy[:1], n, axis=0)
+    target = np.linspace(0.0, s[-1], n)
+    return np.column_stack([np.interp(target, s, xy[:, 0]), np.interp(target, s, xy[:, 1])])
+
+
+def reference_error_km(executed_xyz, reference_xyz, aligned_points=200):
+    """(closest, index_aligned) reference errors [km] of an executed path
+    against its reference path (see the module docstring)."""
+    ex = np.asarray(executed_xyz, dtype=float)[:, :2]
+    ref = np.asarray(reference_xyz, dtype=float)[:, :2]
+    if len(ex) == 0 or len(ref) < 2:
+        raise ValueError("reference error needs an executed path and a reference of 2+ points")
+    closest = float(np.mean(_point_segment_distances(ex, ref))) / 1000.0
+    a, b = resample_by_arc_length(ex, aligned_points), resample_by_arc_length(ref, aligned_points)
+    aligned = float(np.mean(np.linalg.norm(a - b, axis=1))) / 1000.0
+    return closest, aligned
+
+
+def wilson_interval(successes, n, z=1.96):
+    """95 % Wilson score interval of a proportion, as fractions (lo, hi)."""
+    if n == 0:
+        return (float("nan"), float("nan"))
+    p = successes / n
+    denom = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+# Two-sided 97.5 % quantiles of Student's t for small samples; 1.96 beyond.
+_T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262, 10: 2.228,
+         12: 2.179, 15: 2.131, 20: 2.086, 25: 2.060, 30: 2.042, 40: 2.021, 60: 2.000, 120: 1.980}
+
+
+def _t975(dof):
+    if dof <= 0:
+        return float("nan")
+    keys = sorted(_T975)
+    for k in keys:
+        if dof <= k:
+            return _T975[k]
+    return 1.96
+
+
+def mean_interval(values):
+    """(mean, lo, hi) with a t-based 95 % interval; NaNs when empty."""
+    v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
+    if len(v) == 0:
+        return (float("nan"),) * 3
+    m = float(v.mean())
+    if len(v) == 1:
+        return (m, m, m)
+    half = _t975(len(v) - 1) * float(v.std(ddof=1)) / math.sqrt(len(v))
+    return (m, m - half, m + half)
+
+
+OUTCOMES = ("success", "loss_of_separation", "timeout", "off_track")
+
+
+def aggregate(rows):
+    """metrics.json's aggregates from per-aircraft rows (dicts with
+    "outcome", "reference_error_km", "reference_error_aligned_km",
+    "closest_approach_m", "time_below_d_s", "steps", "decision_ms_median",
+    "decision_ms_p95", "intent_fallbacks")."""
+    n = len(rows)
+    out = {"aircraft": n}
+    names = {"success": "success_rate", "loss_of_separation": "los_rate", "timeout": "timeout_rate",
+             "off_track": "offtrack_rate"}
+    for outcome, key in names.items():
+        k = sum(1 for r in rows if r["outcome"] == outcome)
+        lo, hi = wilson_interval(k, n)
+        out[key] = {"value": k / n if n else float("nan"), "ci95": [lo, hi], "count": k}
+    ok = [r for r in rows if r["outcome"] == "success"]
+    for key, field, source in (("reference_error_km", "reference_error_km", ok),
+                               ("reference_error_aligned_km", "reference_error_aligned_km", ok),
+                               ("closest_approach_m", "closest_approach_m", rows),
+                               ("time_below_d_s", "time_below_d_s", rows),
+                               ("steps", "steps", rows),
+                               ("decision_ms_median", "decision_ms_median", rows),
+                               ("decision_ms_p95", "decision_ms_p95", rows),
+                               ("intent_fallbacks", "intent_fallbacks", rows)):
+        m, lo, hi = mean_interval([r.get(field) for r in source])
+        out[key] = {"value": m, "ci95": [lo, hi]}
+    return out
