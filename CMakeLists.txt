@@ -115,6 +115,7 @@ install(PROGRAMS
   scripts/flight_sim
   scripts/traffic_markers
   scripts/event_logger
+  scripts/episode_manager
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Tests ------------------------------------------------------------------------

@@ -14,7 +14,8 @@ Definitions (also in the README):
     distance between points of the same index [km]; close to what the
     paper's code computes (point i of one path against point i of the other);
 * rates: fractions of aircraft, with Wilson 95 % intervals; means of
-  continuous figures with t-based 95 % intervals.
+  continuous figures with t-based 95 % intervals; null (None) where there is
+  nothing to average.
 """
 
 import math
@@ -94,7 +95,7 @@ def reference_error_km(executed_xyz, reference_xyz, aligned_points=200):
 def wilson_interval(successes, n, z=1.96):
     """95 % Wilson score interval of a proportion, as fractions (lo, hi)."""
     if n == 0:
-        return (float("nan"), float("nan"))
+        return (None, None)
     p = successes / n
     denom = 1.0 + z * z / n
     centre = (p + z * z / (2 * n)) / denom
@@ -118,10 +119,10 @@ def _t975(dof):
 
 
 def mean_interval(values):
-    """(mean, lo, hi) with a t-based 95 % interval; NaNs when empty."""
+    """(mean, lo, hi) with a t-based 95 % interval; Nones (JSON null) when empty."""
     v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
     if len(v) == 0:
-        return (float("nan"),) * 3
+        return (None, None, None)
     m = float(v.mean())
     if len(v) == 1:
         return (m, m, m)
@@ -144,7 +145,7 @@ def aggregate(rows):
     for outcome, key in names.items():
         k = sum(1 for r in rows if r["outcome"] == outcome)
         lo, hi = wilson_interval(k, n)
-        out[key] = {"value": k / n if n else float("nan"), "ci95": [lo, hi], "count": k}
+        out[key] = {"value": k / n if n else None, "ci95": [lo, hi], "count": k}
     ok = [r for r in rows if r["outcome"] == "success"]
     for key, field, source in (("reference_error_km", "reference_error_km", ok),
                                ("reference_error_aligned_km", "reference_error_aligned_km", ok),

@@ -1,6 +1,4 @@
 """Self-play metrics on hand-made tracks with known answers."""
-import math
-
 import numpy as np
 import pytest
 
@@ -51,7 +49,7 @@ def test_wilson_interval_and_mean_interval():
     assert metrics.wilson_interval(0, 10)[0] == 0.0
     m, lo, hi = metrics.mean_interval([1.0, 2.0, 3.0, 4.0])
     assert m == 2.5 and hi - m == pytest.approx(3.182 * np.std([1, 2, 3, 4], ddof=1) / 2.0)
-    assert all(math.isnan(v) for v in metrics.mean_interval([]))
+    assert metrics.mean_interval([]) == (None, None, None)
 
 
 def test_aggregate_rates():
