@@ -6,6 +6,9 @@
     sorts sim bench [--aircraft N ...] [--json]
     sorts screenshot --out PNG [--config RVIZ] [--settle S]
     sorts replay LOG [--out PNG | --rviz [--speed X]]
+    sorts experiments run --out DIR [--planners ...] [--agents ...] [--episodes N] [--workers K] [--shard i/n]
+    sorts experiments merge DIR... --out DIR
+    sorts report DIR... [--out FILE.md]
     sorts refpaths build --tracks DIR --out FILE [--plot PNG]
     sorts refpaths show --paths FILE --out PNG
     sorts costmap build --tracks DIR --out FILE
@@ -381,6 +384,41 @@ def _cmd_replay(args):
     return 0
 
 
+def _cmd_report(args):
+    from sorts import report
+
+    text, png = report.write(args.dirs, args.out)
+    print(text)
+    print("wrote %s and %s" % (args.out, png))
+    return 0
+
+
+def _cmd_experiments_run(args):
+    from sorts import experiments
+
+    todo = experiments.jobs(args.planners, args.agents, args.episodes, args.chunk)
+    if args.shard:
+        todo = experiments.shard(todo, *experiments.parse_shard(args.shard))
+    print("%d jobs (%s) on %d workers -> %s" % (len(todo), ", ".join(j.name for j in todo), args.workers, args.out))
+    codes = experiments.run(todo, args.out, seed=args.seed, workers=args.workers, launch_args=args.launch_arg)
+    failed = [name for name, code in codes.items() if code != 0]
+    if not args.shard:
+        merged = experiments.merge([args.out], os.path.join(args.out, "merged"))
+        print("merged into %s" % ", ".join(merged))
+    if failed:
+        print("sorts: %d jobs failed: %s (see their roslaunch.log)" % (len(failed), ", ".join(failed)), file=sys.stderr)
+        return 1
+    return 0
+
+
+def _cmd_experiments_merge(args):
+    from sorts import experiments
+
+    for folder in experiments.merge(args.dirs, args.out):
+        print("merged", folder)
+    return 0
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="sorts", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -432,6 +470,31 @@ def build_parser():
     rep.add_argument("--rviz", action="store_true", help="re-publish the traffic on /traffic for rviz instead")
     rep.add_argument("--speed", type=float, default=1.0, help="--rviz playback speed (default 1)")
     rep.set_defaults(func=_cmd_replay)
+
+    rpt = sub.add_parser("report", help="the paper's self-play table and bar charts from experiment folders")
+    rpt.add_argument("dirs", nargs="+", help="folders holding metrics.json (or folders of such folders)")
+    rpt.add_argument("--out", type=_output_file, default="out/report.md", help="markdown file (a PNG goes beside it)")
+    rpt.set_defaults(func=_cmd_report)
+
+    exp = sub.add_parser("experiments", help="the self-play sweep (planners x aircraft counts)")
+    exp_sub = exp.add_subparsers(dest="action", metavar="ACTION")
+    exp_sub.required = True
+    run = exp_sub.add_parser("run", help="run the sweep as roslaunch jobs, --workers at a time")
+    run.add_argument("--out", required=True, help="sweep folder: <planner>_<agents>/chunk_<first>/ per job")
+    run.add_argument("--planners", nargs="+", default=["sorts", "baseline"])
+    run.add_argument("--agents", nargs="+", type=int, default=[2, 3, 4])
+    run.add_argument("--episodes", type=int, default=100, help="episodes per (planner, agents) (default 100)")
+    run.add_argument("--chunk", type=int, default=25, help="episodes per job (default 25)")
+    run.add_argument("--seed", type=int, default=1)
+    run.add_argument("--workers", type=int, default=2, help="jobs at once, each with its own ROS master")
+    run.add_argument("--shard", help="i/n: run only every n-th job starting at i (cluster job arrays)")
+    run.add_argument("--launch-arg", action="append", default=[], metavar="NAME:=VALUE",
+                     help="extra self_play.launch argument, repeatable")
+    run.set_defaults(func=_cmd_experiments_run)
+    mrg = exp_sub.add_parser("merge", help="join shard / chunk folders into one folder per (planner, agents)")
+    mrg.add_argument("dirs", nargs="+")
+    mrg.add_argument("--out", required=True)
+    mrg.set_defaults(func=_cmd_experiments_merge)
 
     demo = sub.add_parser("demo", help="the package's main job with defaults (run by make demo)")
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")

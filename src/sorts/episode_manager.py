@@ -33,6 +33,7 @@ class EpisodeManager:
         self.agents = int(p("~agents", 2))
         self.planner = str(p("~planner", "sorts"))
         self.episodes = int(p("~episodes", 10))
+        self.first_episode = int(p("~first_episode", 0))  # a shard runs [first, first + episodes)
         self.seed = int(p("~seed", 1))
         self.scenario_file = str(p("~scenario", ""))
         self.runway = str(p("~runway", "26"))
@@ -45,7 +46,8 @@ class EpisodeManager:
         self.airport = airport_model.from_rosparam(p("~airport_namespace", "/airport"))
         self.paths = reference_paths.load(str(p("~reference_paths", "") or config_path("reference_paths.csv")),
                                           self.airport)
-        config = {"agents": self.agents, "planner": self.planner, "episodes": self.episodes, "seed": self.seed,
+        config = {"agents": self.agents, "planner": self.planner, "episodes": self.episodes,
+                  "first_episode": self.first_episode, "seed": self.seed,
                   "scenario": self.scenario_file, "runway": self.runway, "compass": self.compass,
                   "separation_m": self.separation, "max_episode_s": self.max_episode}
         self.store = results.ResultStore(self.out, config)
@@ -177,7 +179,8 @@ class EpisodeManager:
         done = set(self.store.done_episodes())
         if done:
             rospy.loginfo("episode_manager: %s holds %d finished episodes; continuing", self.out, len(done))
-        for index in range(self.episodes):
+        last = self.first_episode + self.episodes
+        for index in range(self.first_episode, last):
             if index in done:
                 continue
             outcome = self.run_episode(index)
@@ -187,11 +190,11 @@ class EpisodeManager:
             self.store.add_episode(rows)
             m = self.store.metrics()
             print("[episode %d/%d] %s: %s | %.0f s sim in %.1f s wall | so far: success %.1f%%, LoS %.1f%% "
-                  "(%d aircraft)" % (index + 1, self.episodes, self.planner,
+                  "(%d aircraft)" % (index + 1, last, self.planner,
                                      ", ".join("%d %s" % (r["aircraft"], r["outcome"]) for r in rows), sim_t, wall,
                                      100 * m["success_rate"]["value"], 100 * m["los_rate"]["value"], m["aircraft"]),
                   flush=True)
-        if len(self.store.done_episodes()) >= self.episodes:
+        if set(range(self.first_episode, last)) <= set(self.store.done_episodes()):
             m = self.store.metrics()
             print("episode_manager: %d episodes -> %s/metrics.json (success %.1f%% [%.1f, %.1f])" % (
                 m["episodes"], self.out, 100 * m["success_rate"]["value"], 100 * m["success_rate"]["ci95"][0],

@@ -1,0 +1,128 @@
+"""The paper's self-play sweep: every (planner, number of aircraft), split
+into chunks of episodes, run as independent `roslaunch sorts
+self_play.launch` jobs, several at once, each with its own ROS master port.
+
+`--shard i/n` keeps every n-th job starting at i, so a cluster job array
+(Slurm, Ray) can run the sweep in pieces; `merge` then joins the chunk
+folders into one folder per (planner, aircraft), which `sorts report` reads.
+Each chunk folder resumes on its own, so a re-run continues where it stopped.
+"""
+
+import csv
+import dataclasses
+import json
+import os
+import shutil
+import subprocess
+import threading
+import time
+
+from sorts import results
+
+BASE_PORT = 11411
+
+
+@dataclasses.dataclass(frozen=True)
+class Job:
+    planner: str
+    agents: int
+    first: int
+    count: int
+
+    @property
+    def name(self):
+        return "%s_%d/chunk_%04d" % (self.planner, self.agents, self.first)
+
+
+def jobs(planners, agents, episodes, chunk):
+    out = []
+    for planner in planners:
+        for n in agents:
+            for first in range(0, episodes, chunk):
+                out.append(Job(planner, n, first, min(chunk, episodes - first)))
+    return out
+
+
+def parse_shard(text):
+    """'i/n' -> (i, n) with 0 <= i < n."""
+    try:
+        i, n = (int(v) for v in text.split("/"))
+    except ValueError:
+        raise ValueError("--shard must look like i/n, e.g. 0/4") from None
+    if not 0 <= i < n:
+        raise ValueError("--shard i/n needs 0 <= i < n, got %s" % text)
+    return i, n
+
+
+def shard(all_jobs, i, n):
+    return all_jobs[i::n]
+
+
+def run(job_list, out, seed=1, workers=2, launch_args=(), log=print):
+    """Run the jobs, `workers` at a time; returns {job name: exit code}."""
+    pending = list(job_list)
+    codes = {}
+    lock = threading.Lock()
+    start = time.monotonic()
+
+    def worker(slot):
+        port = BASE_PORT + 10 * slot
+        while True:
+            with lock:
+                if not pending:
+                    return
+                job = pending.pop(0)
+            folder = os.path.join(out, job.name)
+            os.makedirs(folder, exist_ok=True)
+            cmd = ["roslaunch", "-p", str(port), "sorts", "self_play.launch", "planner:=%s" % job.planner,
+                   "agents:=%d" % job.agents, "episodes:=%d" % job.count, "first_episode:=%d" % job.first,
+                   "seed:=%d" % seed, "out:=%s" % folder] + list(launch_args)
+            env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port)
+            with open(os.path.join(folder, "roslaunch.log"), "a") as logf:
+                code = subprocess.call(cmd, env=env, stdout=logf, stderr=subprocess.STDOUT)
+            with lock:
+                codes[job.name] = code
+                log("[%s] %s: exit %d (%d/%d jobs, %.0f min)" % (
+                    time.strftime("%H:%M:%S"), job.name, code, len(codes), len(job_list),
+                    (time.monotonic() - start) / 60.0))
+
+    threads = [threading.Thread(target=worker, args=(k,), daemon=True) for k in range(max(1, workers))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    return codes
+
+
+def merge(dirs, out):
+    """Join chunk folders (any depth below dirs) into out/<planner>_<agents>/."""
+    groups = {}
+    for d in dirs:
+        for root, _, files in os.walk(d):
+            if "episodes.csv" in files and "config.json" in files:
+                with open(os.path.join(root, "config.json")) as f:
+                    cfg = json.load(f)
+                groups.setdefault((cfg["planner"], cfg["agents"]), []).append((root, cfg))
+    merged = []
+    for (planner, agents), parts in sorted(groups.items()):
+        target = os.path.join(out, "%s_%d" % (planner, agents))
+        config = dict(parts[0][1], first_episode=0)
+        if os.path.isdir(target):
+            shutil.rmtree(target)
+        rows, seen = [], set()
+        for folder, cfg in sorted(parts):
+            with open(os.path.join(folder, "episodes.csv"), newline="") as f:
+                mine = [results._parse(r) for r in csv.DictReader(f)]
+            # Chunks cover disjoint episodes; should two folders hold the same
+            # episode, the first one's rows count.
+            rows.extend(r for r in mine if r["episode"] not in seen)
+            seen |= {r["episode"] for r in mine}
+            for name in os.listdir(os.path.join(folder, "episodes")):
+                os.makedirs(os.path.join(target, "episodes"), exist_ok=True)
+                shutil.copy2(os.path.join(folder, "episodes", name), os.path.join(target, "episodes", name))
+        config["episodes"] = len({r["episode"] for r in rows})
+        store = results.ResultStore(target, config)
+        store.add_episode(rows)
+        store.metrics()
+        merged.append(target)
+    return merged
