@@ -62,9 +62,32 @@ class EpisodeManager:
         self.events = rospy.Publisher("/sorts/events", Event, queue_size=100)
         for name in ("/flight_sim/reset", "/flight_sim/spawn", "/flight_sim/remove"):
             rospy.wait_for_service(name, timeout=60.0)
+        # Episodes must not start before the planners and their intent model
+        # are up, or the first decisions would differ from run to run.
+        if bool(p("~wait_for_intent", False)):
+            rospy.wait_for_service("/intent/query", timeout=120.0)
+        self.wait_for_planners(int(p("~wait_for_planners", self.agents)))
         self.reset = rospy.ServiceProxy("/flight_sim/reset", ResetSimulation)
         self.spawn = rospy.ServiceProxy("/flight_sim/spawn", SpawnAircraft)
         self.remove = rospy.ServiceProxy("/flight_sim/remove", RemoveAircraft)
+
+    @staticmethod
+    def wait_for_planners(count, timeout=120.0):
+        """Until `count` nodes publish /aircraft_command and listen to /traffic."""
+        import rosgraph
+
+        master = rosgraph.Master(rospy.get_name())
+        deadline = time.monotonic() + timeout
+        while count > 0 and not rospy.is_shutdown():
+            pubs, subs, _ = master.getSystemState()
+            commanders = set(next((n for t, n in pubs if t == "/aircraft_command"), []))
+            listeners = set(next((n for t, n in subs if t == "/traffic"), []))
+            if len(commanders & listeners) >= count:
+                return
+            if time.monotonic() > deadline:
+                raise RuntimeError("only %d of %d planners are up after %.0f s" % (
+                    len(commanders & listeners), count, timeout))
+            time.sleep(0.2)
 
     # ---- telemetry ---------------------------------------------------------------------
     def on_decision(self, msg):

@@ -1,0 +1,97 @@
+<!-- Self-play: every aircraft flown by the planner under test (one planner
+     instance per aircraft), in the lockstep flight simulator, episodes run and
+     judged by the episode manager, results written into `out`. Ends when the
+     episodes are done.
+       roslaunch sorts self_play.launch agents:=3 planner:=sorts episodes:=100 seed:=1 out:=DIR -->
+<launch>
+  <arg name="agents" default="2" doc="autonomous aircraft per episode (1-8)"/>
+  <arg name="planner" default="sorts" doc="sorts | baseline"/>
+  <arg name="episodes" default="10"/>
+  <arg name="first_episode" default="0" doc="run episodes [first_episode, first_episode + episodes)"/>
+  <arg name="seed" default="1" doc="episode scenarios are drawn from (seed, episode index)"/>
+  <arg name="out" default="out/self_play" doc="results folder (resumes when it holds a run with the same arguments)"/>
+  <arg name="separation" default="500.0" doc="loss of separation below this horizontal distance [m] (paper code: 300)"/>
+  <arg name="budget" default="1000" doc="planner searches per decision"/>
+  <arg name="scenario" default="" doc="scenario YAML (empty: random scenarios from the seed)"/>
+  <arg name="runway" default="26" doc="goal runway of random scenarios"/>
+  <arg name="compass" default="false" doc="random scenarios spawn at the 8 compass directions only"/>
+  <arg name="max_episode_s" default="1200.0" doc="timeout per episode [sim s]"/>
+  <arg name="decision_deadline" default="10.0" doc="wall seconds the simulator waits for each planner"/>
+  <arg name="intent" default="true" doc="start the intent service (false: planners fall back to uniform p_theta)"/>
+  <arg name="viz" default="false" doc="open rviz"/>
+
+  <include file="$(find sorts)/launch/flight_sim.launch">
+    <arg name="clock_mode" value="lockstep"/>
+    <arg name="decision_deadline" value="$(arg decision_deadline)"/>
+  </include>
+
+  <include if="$(arg intent)" file="$(find sorts)/launch/intent_service.launch"/>
+
+  <include if="$(eval 0 < agents)" file="$(find sorts)/launch/planner.launch">
+    <arg name="aircraft_id" value="0"/>
+    <arg name="planner" value="$(arg planner)"/>
+    <arg name="budget" value="$(arg budget)"/>
+    <arg name="separation" value="$(arg separation)"/>
+  </include>
+  <include if="$(eval 1 < agents)" file="$(find sorts)/launch/planner.launch">
+    <arg name="aircraft_id" value="1"/>
+    <arg name="planner" value="$(arg planner)"/>
+    <arg name="budget" value="$(arg budget)"/>
+    <arg name="separation" value="$(arg separation)"/>
+  </include>
+  <include if="$(eval 2 < agents)" file="$(find sorts)/launch/planner.launch">
+    <arg name="aircraft_id" value="2"/>
+    <arg name="planner" value="$(arg planner)"/>
+    <arg name="budget" value="$(arg budget)"/>
+    <arg name="separation" value="$(arg separation)"/>
+  </include>
+  <include if="$(eval 3 < agents)" file="$(find sorts)/launch/planner.launch">
+    <arg name="aircraft_id" value="3"/>
+    <arg name="planner" value="$(arg planner)"/>
+    <arg name="budget" value="$(arg budget)"/>
+    <arg name="separation" value="$(arg separation)"/>
+  </include>
+  <include if="$(eval 4 < agents)" file="$(find sorts)/launch/planner.launch">
+    <arg name="aircraft_id" value="4"/>
+    <arg name="planner" value="$(arg planner)"/>
+    <arg name="budget" value="$(arg budget)"/>
+    <arg name="separation" value="$(arg separation)"/>
+  </include>
+  <include if="$(eval 5 < agents)" file="$(find sorts)/launch/planner.launch">
+    <arg name="aircraft_id" value="5"/>
+    <arg name="planner" value="$(arg planner)"/>
+    <arg name="budget" value="$(arg budget)"/>
+    <arg name="separation" value="$(arg separation)"/>
+  </include>
+  <include if="$(eval 6 < agents)" file="$(find sorts)/launch/planner.launch">
+    <arg name="aircraft_id" value="6"/>
+    <arg name="planner" value="$(arg planner)"/>
+    <arg name="budget" value="$(arg budget)"/>
+    <arg name="separation" value="$(arg separation)"/>
+  </include>
+  <include if="$(eval 7 < agents)" file="$(find sorts)/launch/planner.launch">
+    <arg name="aircraft_id" value="7"/>
+    <arg name="planner" value="$(arg planner)"/>
+    <arg name="budget" value="$(arg budget)"/>
+    <arg name="separation" value="$(arg separation)"/>
+  </include>
+
+  <node pkg="sorts" type="episode_manager" name="episode_manager" output="screen" required="true">
+    <param name="agents" value="$(arg agents)"/>
+    <param name="planner" value="$(arg planner)"/>
+    <param name="episodes" value="$(arg episodes)"/>
+    <param name="first_episode" value="$(arg first_episode)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="out" value="$(arg out)"/>
+    <param name="separation_m" value="$(arg separation)"/>
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="runway" value="$(arg runway)"/>
+    <param name="compass" value="$(arg compass)"/>
+    <param name="max_episode_s" value="$(arg max_episode_s)"/>
+    <param name="wait_for_intent" value="$(arg intent)"/>
+  </node>
+
+  <include if="$(arg viz)" file="$(find sorts)/launch/view.launch">
+    <arg name="separation_m" value="$(arg separation)"/>
+  </include>
+</launch>
