@@ -65,6 +65,7 @@ add_library(sorts_core STATIC
   src/primitive_library.cpp
   src/airport.cpp
   src/config_yaml.cpp
+  src/yaml_document.cpp
   src/reference_path.cpp
   src/cost_map.cpp
   src/situation.cpp

@@ -7,35 +7,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "yaml_document.h"
+
 #include "sorts/units.h"
 
 namespace sorts {
 namespace {
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open config file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// Reads a YAML document and returns the map under `section`, or the whole
-// document when it is that map already (rosparam namespaces hold it so).
-YAML::Node section_of(const std::string& text, const std::string& source, const std::string& section) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(source + ": not valid YAML: " + e.what());
-  }
-  if (!root.IsMap()) throw std::runtime_error(source + ": expected a YAML map");
-  if (root[section]) {
-    if (!root[section].IsMap()) throw std::runtime_error(source + ": '" + section + "' is not a map");
-    return root[section];
-  }
-  return root;
-}
 
 class Reader {
  public:
@@ -106,7 +83,7 @@ class Reader {
 }  // namespace
 
 Airport airport_from_yaml(const std::string& text, const std::string& source) {
-  const YAML::Node a = section_of(text, source, "airport");
+  const YAML::Node a = detail::yaml_section(text, source, "airport");
   const Reader r(source, "airport.");
   Airport airport;
   airport.name = a["name"] ? r.text(a, "name") : "airport";
@@ -169,10 +146,10 @@ Airport airport_from_yaml(const std::string& text, const std::string& source) {
   return airport;
 }
 
-Airport load_airport(const std::string& path) { return airport_from_yaml(read_file(path), path); }
+Airport load_airport(const std::string& path) { return airport_from_yaml(detail::read_text_file(path), path); }
 
 PrimitiveLibraryConfig primitive_config_from_yaml(const std::string& text, const std::string& source) {
-  const YAML::Node p = section_of(text, source, "primitives");
+  const YAML::Node p = detail::yaml_section(text, source, "primitives");
   const Reader r(source, "primitives.");
   PrimitiveLibraryConfig config;
   for (double kt : r.numbers(p, "airspeeds_kt")) config.airspeeds.push_back(units::knots(kt));
@@ -189,7 +166,7 @@ PrimitiveLibraryConfig primitive_config_from_yaml(const std::string& text, const
 }
 
 PrimitiveLibraryConfig load_primitive_config(const std::string& path) {
-  return primitive_config_from_yaml(read_file(path), path);
+  return primitive_config_from_yaml(detail::read_text_file(path), path);
 }
 
 }  // namespace sorts

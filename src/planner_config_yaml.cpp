@@ -9,32 +9,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "yaml_document.h"
+
 #include "sorts/units.h"
 
 namespace sorts {
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open config file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// The map under `section`, or the document itself when it has no such key.
-YAML::Node section_map(const std::string& text, const std::string& source, const std::string& section) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(source + ": not valid YAML: " + e.what());
-  }
-  if (!root.IsMap()) throw std::runtime_error(source + ": expected a YAML map");
-  if (!root[section]) return root;
-  if (!root[section].IsMap()) throw std::runtime_error(source + ": '" + section + "' is not a map");
-  return root[section];
-}
 
 // Reads optional keys of one map and rejects the ones it was not asked for,
 // so a misspelt key does not silently leave a default in place.
@@ -90,7 +70,7 @@ class Keys {
 
 PlannerConfig planner_config_from_yaml(const std::string& text, const std::string& source) {
   PlannerConfig c;
-  Keys k(section_map(text, source, "planner"), source, "planner");
+  Keys k(detail::yaml_section(text, source, "planner"), source, "planner");
   k.number("c1", &c.c1);
   k.number("c2", &c.c2);
   k.get("max_iterations", &c.max_iterations);
@@ -130,11 +110,11 @@ PlannerConfig planner_config_from_yaml(const std::string& text, const std::strin
   return c;
 }
 
-PlannerConfig load_planner_config(const std::string& path) { return planner_config_from_yaml(read_text(path), path); }
+PlannerConfig load_planner_config(const std::string& path) { return planner_config_from_yaml(detail::read_text_file(path), path); }
 
 BaselineConfig baseline_config_from_yaml(const std::string& text, const std::string& source) {
   BaselineConfig c;
-  Keys k(section_map(text, source, "baseline"), source, "baseline");
+  Keys k(detail::yaml_section(text, source, "baseline"), source, "baseline");
   k.number("lambda", &c.lambda);
   k.get("prune_separation", &c.prune_separation);
   k.number("separation_horizontal_m", &c.separation.horizontal);
@@ -147,7 +127,7 @@ BaselineConfig baseline_config_from_yaml(const std::string& text, const std::str
 }
 
 BaselineConfig load_baseline_config(const std::string& path) {
-  return baseline_config_from_yaml(read_text(path), path);
+  return baseline_config_from_yaml(detail::read_text_file(path), path);
 }
 
 }  // namespace sorts

@@ -193,7 +193,7 @@ class EpisodeManager:
         title = "episode %d (%s, %d aircraft): %s" % (index, self.planner, len(sc.autonomous()), ", ".join(
             "%d %s" % (i, o[0]) for i, o in sorted(judge.outcome.items())))
         try:
-            plots.plot_replay(self.airport, tracks, events, self.store.episode_path(index, ".png"), title)
+            plots.plot_tracks(self.airport, tracks, self.store.episode_path(index, ".png"), title, events)
         except (ValueError, OSError) as e:
             rospy.logwarn("episode %d: no plot: %s", index, e)
 

@@ -61,42 +61,22 @@ def plot_airport(airport, library, path):
 def plot_scene(airport, scene, path):
     """The tracks of one TrajAir scene over the runway and the pattern (plan
     view), and their altitude against time."""
-    fig, (ax, az) = plt.subplots(1, 2, figsize=(14, 7), gridspec_kw={"width_ratios": [1.1, 1]})
-    _draw_airport(ax, airport)
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for k, (ident, tr) in enumerate(sorted(scene.tracks.items())):
-        c = colors[k % len(colors)]
-        km = tr.xyz / 1e3
-        ax.plot(km[:, 0], km[:, 1], color=c, lw=1.2, label="aircraft %d" % ident)
-        ax.plot(km[0, 0], km[0, 1], "o", color=c, ms=5)
-        ax.plot(km[-1, 0], km[-1, 1], "s", color=c, ms=5)
-        az.plot(tr.t, tr.xyz[:, 2], color=c, lw=1.2, label="aircraft %d" % ident)
     wind = next(iter(scene.tracks.values())).wind[0] if scene.tracks else np.zeros(2)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [km] (along runway 08 -> 26)")
-    ax.set_ylabel("y [km] (left of runway 08, ~north)")
-    ax.set_title("%s: %d aircraft (o start, [] end), wind towards (%.1f, %.1f) m/s"
-                 % (scene.name, len(scene.tracks), wind[0], wind[1]), fontsize=10)
-    ax.legend(loc="lower left", fontsize=7)
-    ax.grid(alpha=0.3)
-    az.axhline(airport.field_elevation, color="k", lw=1)
-    az.axhline(airport.pattern_altitude_msl(), color="orange", lw=1, ls="--")
-    az.set_xlabel("time [s]")
-    az.set_ylabel("altitude MSL [m] (black: field, orange: pattern)")
-    az.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    tracks = {ident: (tr.t, tr.xyz, None) for ident, tr in scene.tracks.items()}
+    plot_tracks(airport, tracks, path, "%s: %d aircraft (o start, [] end), wind towards (%.1f, %.1f) m/s"
+                % (scene.name, len(scene.tracks), wind[0], wind[1]))
 
 
-def plot_replay(airport, tracks, events, path, title=""):
-    """Tracks of a replayed run ({id: (t, xyz, role)}) over the airport, with
-    the logged events marked; altitude against time beside it."""
+def plot_tracks(airport, tracks, path, title="", events=()):
+    """Tracks ({id: (t, xyz, role or None)}) over the airport in plan view
+    (o start, [] end), events [(t, kind, id)] marked where they happened, and
+    altitude against time beside it."""
     fig, (ax, ax_z) = plt.subplots(1, 2, figsize=(14, 7), gridspec_kw={"width_ratios": [1.1, 1]})
     _draw_airport(ax, airport)
     role_names = {0: "autonomous", 1: "scripted", 2: "human"}
     for ident, (t, xyz, role) in sorted(tracks.items()):
-        line, = ax.plot(xyz[:, 0] / 1e3, xyz[:, 1] / 1e3, lw=1.2, label="%d (%s)" % (ident, role_names.get(role, "?")))
+        label = "aircraft %d" % ident if role is None else "%d (%s)" % (ident, role_names.get(role, "?"))
+        line, = ax.plot(xyz[:, 0] / 1e3, xyz[:, 1] / 1e3, lw=1.2, label=label)
         ax.plot(xyz[0, 0] / 1e3, xyz[0, 1] / 1e3, "o", color=line.get_color(), ms=4)
         ax.plot(xyz[-1, 0] / 1e3, xyz[-1, 1] / 1e3, "s", color=line.get_color(), ms=4)
         ax_z.plot(t, xyz[:, 2], color=line.get_color(), lw=1)
@@ -108,13 +88,13 @@ def plot_replay(airport, tracks, events, path, title=""):
     ax.set_aspect("equal")
     ax.set_xlabel("x [km]")
     ax.set_ylabel("y [km]")
-    ax.set_title(title or "replay: %d aircraft (o start, [] end)" % len(tracks), fontsize=10)
+    ax.set_title(title or "%d aircraft (o start, [] end)" % len(tracks), fontsize=10)
     ax.legend(loc="lower left", fontsize=7)
     ax.grid(alpha=0.3)
     ax_z.axhline(airport.field_elevation, color="k", lw=1)
     ax_z.axhline(airport.pattern_altitude_msl(), color="orange", lw=1, ls="--")
     ax_z.set_xlabel("sim time [s]")
-    ax_z.set_ylabel("altitude MSL [m]")
+    ax_z.set_ylabel("altitude MSL [m] (black: field, orange: pattern)")
     ax_z.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=100)

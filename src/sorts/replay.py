@@ -21,7 +21,7 @@ def plot(log, airport, png, title=""):
     if not tracks:
         raise ValueError("the log has no traffic pictures to draw")
     events = [(e.utime * 1e-6, e.kind, e.aircraft_id) for e in log.get("EVENT", [])]
-    plots.plot_replay(airport, tracks, events, png, title)
+    plots.plot_tracks(airport, tracks, png, title, events)
 
 
 def to_rviz(log, speed=1.0):
