@@ -124,23 +124,9 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   set(SORTS_TEST_DEFS SORTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-  catkin_add_gtest(test_primitive_library test/gtest/test_primitive_library.cpp)
-  target_link_libraries(test_primitive_library sorts_core gtest_main)
-  target_compile_definitions(test_primitive_library PRIVATE ${SORTS_TEST_DEFS})
-
-  catkin_add_gtest(test_airport test/gtest/test_airport.cpp)
-  target_link_libraries(test_airport sorts_core gtest_main)
-  target_compile_definitions(test_airport PRIVATE ${SORTS_TEST_DEFS})
-
-  catkin_add_gtest(test_reference_path test/gtest/test_reference_path.cpp)
-  target_link_libraries(test_reference_path sorts_core gtest_main)
-  target_compile_definitions(test_reference_path PRIVATE ${SORTS_TEST_DEFS})
-
-  catkin_add_gtest(test_cost_map test/gtest/test_cost_map.cpp)
-  target_link_libraries(test_cost_map sorts_core gtest_main)
-  target_compile_definitions(test_cost_map PRIVATE ${SORTS_TEST_DEFS})
-
-  foreach(t test_search_tree test_separation test_tcpa test_mcts_planner test_baseline_planner
+  # One gtest binary per file; every test may use the stand-in evaluators.
+  foreach(t test_primitive_library test_airport test_reference_path test_cost_map
+            test_search_tree test_separation test_tcpa test_mcts_planner test_baseline_planner
             test_planner_config)
     catkin_add_gtest(${t} test/gtest/${t}.cpp)
     target_link_libraries(${t} sorts_standins sorts_core gtest_main)
