@@ -4,6 +4,7 @@
 #   make build   set up and build only
 #   make data    generate the default traffic data set (data/generated)
 #   make artefacts  rebuild config/reference_paths.csv and config/cost_map.bin from it
+#   make experiments  the paper's self-play table (hours; out/experiments/report.md)
 SHELL := /bin/bash
 .DEFAULT_GOAL := build
 ROOT := $(CURDIR)
@@ -15,7 +16,7 @@ RUN_ENV := source $(ROOT)/install/setup.bash && export PATH=$(ROOT)/.venv/bin:$$
 COLCON_ARGS := --base-paths . --merge-install --event-handlers console_cohesion- summary- \
 	--cmake-args -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON
 
-.PHONY: setup build test test-gtest test-pytest test-rostest demo data artefacts clean
+.PHONY: setup build test test-gtest test-pytest test-rostest demo data artefacts experiments clean
 
 setup:
 	@tools/setup.sh
@@ -35,6 +36,13 @@ test-gtest test-pytest test-rostest: build
 
 demo: build
 	@$(RUN_ENV) && sorts demo --out out/demo
+
+# The paper's self-play table: 100 episodes for each of 2, 3, 4 aircraft and
+# each planner, two jobs at once (one ROS master each), then the report.
+experiments: build
+	@$(RUN_ENV) && sorts experiments run --out out/experiments --episodes 100 --agents 2 3 4 \
+		--planners sorts baseline --workers 2 \
+		&& sorts report out/experiments/merged --out out/experiments/report.md
 
 # Generated TrajAir-format traffic (see README, "Traffic generator").
 # The default data set (deterministic; ~10 s, ~50 MB, not in git) ...

@@ -19,6 +19,7 @@
   <arg name="decision_deadline" default="10.0" doc="wall seconds the simulator waits for each planner"/>
   <arg name="intent" default="true" doc="start the intent service (false: planners fall back to uniform p_theta)"/>
   <arg name="viz" default="false" doc="open rviz"/>
+  <arg name="required" default="true" doc="the launch ends when the episode manager is done"/>
 
   <include file="$(find sorts)/launch/flight_sim.launch">
     <arg name="clock_mode" value="lockstep"/>
@@ -76,7 +77,7 @@
     <arg name="separation" value="$(arg separation)"/>
   </include>
 
-  <node pkg="sorts" type="episode_manager" name="episode_manager" output="screen" required="true">
+  <node pkg="sorts" type="episode_manager" name="episode_manager" output="screen" required="$(arg required)">
     <param name="agents" value="$(arg agents)"/>
     <param name="planner" value="$(arg planner)"/>
     <param name="episodes" value="$(arg episodes)"/>

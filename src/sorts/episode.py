@@ -12,6 +12,7 @@ separation.
 
 import dataclasses
 import math
+import os
 import zlib
 
 import numpy as np
@@ -95,9 +96,20 @@ def random_scenario(airport, agents, seed, runway="26", compass=False, min_separ
     return Scenario(name or "random_%d" % seed, aircraft)
 
 
+def _resolve(path_text):
+    """`$(find sorts)` and environment variables in a scenario's file paths."""
+    from sorts.paths import share_dir
+
+    if "$(find sorts)" in path_text:
+        path_text = path_text.replace("$(find sorts)", share_dir())
+    return os.path.expandvars(path_text)
+
+
 def load_scenario(path):
     """A scenario YAML: {name, wind: [x, y, z], aircraft: [{id, role, position,
-    heading_deg, airspeed_kt, runway, entry, script_file, script_aircraft_id}]}."""
+    heading_deg, airspeed_kt, runway, entry, script_file, script_aircraft_id}]}.
+    Autonomous aircraft ids must be 0 .. M-1 (the planners' ids);
+    `$(find sorts)` in a script_file means the package folder."""
     with open(path) as f:
         try:
             doc = yaml.safe_load(f)
@@ -113,7 +125,7 @@ def load_scenario(path):
             out.append(AircraftSpec(int(a["id"]), role, tuple(float(v) for v in a.get("position", (0, 0, 0))),
                                     math.radians(float(a.get("heading_deg", 0.0))),
                                     float(a.get("airspeed_kt", 80.0)) * KT, str(a.get("runway", "26")),
-                                    str(a.get("entry", "E")), str(a.get("script_file", "")),
+                                    str(a.get("entry", "E")), _resolve(str(a.get("script_file", ""))),
                                     int(a.get("script_aircraft_id", a["id"]))))
         except KeyError as e:
             raise ValueError("%s: missing or unknown %s" % (where, e)) from None

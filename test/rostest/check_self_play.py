@@ -1,0 +1,48 @@
+#!/usr/bin/env python3
+"""rostest node: a self-play run (launched beside it by self_play.launch)
+finishes its episodes and writes results whose outcomes are as expected.
+~out: the run's folder; ~episodes; ~expect: "landed" (every aircraft lands
+and separation is kept) or "decided" (every aircraft has an outcome);
+~timeout: wall seconds to wait."""
+import csv
+import json
+import os
+import time
+import unittest
+
+import rospy
+import rostest
+
+
+class SelfPlay(unittest.TestCase):
+    def test_run_finishes_with_the_expected_outcomes(self):
+        rospy.init_node("check_self_play")
+        out = rospy.get_param("~out")
+        episodes = int(rospy.get_param("~episodes", 1))
+        expect = rospy.get_param("~expect", "decided")
+        agents = int(rospy.get_param("~agents"))
+        deadline = time.monotonic() + float(rospy.get_param("~timeout", 600.0))
+        metrics_path = os.path.join(out, "metrics.json")
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            if os.path.isfile(metrics_path):
+                with open(metrics_path) as f:
+                    if json.load(f).get("episodes", 0) >= episodes:
+                        break
+            time.sleep(1.0)
+        self.assertTrue(os.path.isfile(metrics_path), "no metrics.json in %s" % out)
+        with open(os.path.join(out, "episodes.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), episodes * agents, "every aircraft of every episode has a row")
+        self.assertEqual(sorted({r["aircraft"] for r in rows}), [str(i) for i in range(agents)])
+        for r in rows:
+            self.assertIn(r["outcome"], ("success", "loss_of_separation", "timeout", "off_track"))
+            if expect == "landed":
+                self.assertEqual(r["outcome"], "success", r)
+                self.assertTrue(r["closest_approach_m"] == "" or float(r["closest_approach_m"]) >= 500.0, r)
+        for e in range(episodes):
+            for suffix in ("_tracks.csv", ".lcm", ".png"):
+                self.assertTrue(os.path.isfile(os.path.join(out, "episodes", "ep_%04d%s" % (e, suffix))))
+
+
+if __name__ == "__main__":
+    rostest.rosrun("sorts", "self_play", SelfPlay)
