@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp rospy std_msgs geometry_msgs visualization_msgs message_generation)
+  roscpp rospy roslib std_msgs geometry_msgs visualization_msgs message_generation dynamic_reconfigure)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -35,6 +35,8 @@ add_service_files(FILES
   RemoveAircraft.srv
   ResetSimulation.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+# dynamic_reconfigure for the planner node (c1, c2, budget, separation).
+generate_dynamic_reconfigure_options(cfg/PlannerNode.cfg)
 
 # ---- LCM types for the event log (lcm-gen at build time) -----------------------
 find_program(LCM_GEN lcm-gen REQUIRED)
@@ -57,7 +59,7 @@ install(DIRECTORY ${SORTS_LCM_PY_DIR}/sorts_lcm DESTINATION ${CATKIN_GLOBAL_PYTH
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES sorts_core
-  CATKIN_DEPENDS message_runtime roscpp rospy std_msgs geometry_msgs visualization_msgs
+  CATKIN_DEPENDS message_runtime roscpp rospy roslib std_msgs geometry_msgs visualization_msgs dynamic_reconfigure
   DEPENDS EIGEN3)
 
 # ---- The planner core: plain C++17, no ROS types --------------------------------
@@ -74,7 +76,8 @@ add_library(sorts_core STATIC
   src/search_tree.cpp
   src/mcts_planner.cpp
   src/baseline_planner.cpp
-  src/planner_config_yaml.cpp)
+  src/planner_config_yaml.cpp
+  src/models.cpp)
 target_include_directories(sorts_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(sorts_core PUBLIC yaml-cpp ZLIB::ZLIB fcl)
 set_target_properties(sorts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -90,6 +93,13 @@ add_executable(planner_bench src/planner_bench.cpp)
 target_link_libraries(planner_bench sorts_standins sorts_core)
 target_compile_definitions(planner_bench PRIVATE SORTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# ---- The roscpp planner node: a thin adapter over the core ---------------------------
+# ROS types stay here (intent service client, node); sorts_core has none.
+add_executable(sorts_planner src/planner_node.cpp src/intent_client.cpp)
+target_include_directories(sorts_planner PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(sorts_planner sorts_core ${catkin_LIBRARIES})
+add_dependencies(sorts_planner ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+
 # ---- sorts._core: the core seen from Python --------------------------------------
 # Built into the devel space's Python package (for tests from the build tree)
 # and installed next to the rest of the `sorts` Python package.
@@ -102,7 +112,7 @@ set_target_properties(_core PROPERTIES
 install(TARGETS sorts_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS planner_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS planner_bench sorts_planner RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 # The stand-in evaluators are for tests and the benchmark only: not installed.
 install(DIRECTORY include/sorts/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
@@ -137,6 +147,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_cost_map test/gtest/test_cost_map.cpp)
   target_link_libraries(test_cost_map sorts_core gtest_main)
   target_compile_definitions(test_cost_map PRIVATE ${SORTS_TEST_DEFS})
+
+  catkin_add_gtest(test_models test/gtest/test_models.cpp)
+  target_link_libraries(test_models sorts_core gtest_main)
+  target_compile_definitions(test_models PRIVATE ${SORTS_TEST_DEFS})
 
   foreach(t test_search_tree test_separation test_tcpa test_mcts_planner test_baseline_planner
             test_planner_config)

@@ -1,0 +1,89 @@
+// The project's real evaluators for the planner core, backed by the committed
+// artefacts (config/cost_map.bin, config/reference_paths.csv):
+//
+//  CostMapValueModel   v(s)  = the cost map's visit frequency of the state's cell
+//  PathReferenceModel  p_r   = a kernel over the L2 distance between each
+//                              primitive's future and the agent's reference path
+//
+// Plain C++, no ROS types; both keep references to their data (it must
+// outlive them) and do not allocate per call.
+#pragma once
+
+#include <unordered_map>
+
+#include "sorts/airport.h"
+#include "sorts/cost_map.h"
+#include "sorts/evaluators.h"
+#include "sorts/reference_path.h"
+
+namespace sorts {
+
+// v(s) from the traffic cost map: in [0, 1], 0 outside the grid / bands and
+// for NaN input (CostMap::lookup's contract), so states where traffic never
+// flies are worth nothing and the planner's terminal values (goal 2, loss of
+// separation -1) keep their meaning.
+class CostMapValueModel : public ValueModel {
+ public:
+  explicit CostMapValueModel(const CostMap& map) : map_(map) {}
+  double value(const Eigen::Vector3d& position, double heading, int wind_sign) const override {
+    return map_.lookup(position.x(), position.y(), position.z(), heading, wind_sign);
+  }
+
+ private:
+  const CostMap& map_;
+};
+
+// p_r(s, a) proportional to exp(-(d_a - d_min) / T) over the mover's
+// primitives, where d_a is mean_aligned_distance: the mean 3D distance [m]
+// between primitive a's 20 samples and the reference path walked in step from
+// the start's closest point (so flying the path backwards, or cutting across
+// it, scores badly, unlike a plain closest-point distance).
+//
+// Kernel and temperature: a Laplace (exponential) kernel rather than a
+// Gaussian, because the distances of neighbouring primitives grow roughly
+// linearly with their bank / vertical-rate step, so exp(-d/T) gives every
+// step the same likelihood ratio however far the aircraft is from the path;
+// a Gaussian would be flat near the path and vanishing far from it.
+// T = 100 m by default: at 80 kt the mean offset of the 2-degree-bank
+// neighbour of a path-following primitive is about 25 m (p ratio 0.8), the
+// 7-degree one about 80 m (0.45), the 15-degree one about 170 m (0.18) and
+// the 30-degree one about 350 m (0.03); one 250 fpm vertical-rate step is
+// about 13 m. So p_r prefers following the path clearly but keeps gentle
+// corrections likely, which is what c2 R needs to steer without drowning out
+// Q. Subtracting d_min makes the result independent of how far the aircraft
+// is from its path (only the differences between primitives matter).
+//
+// Which path: the one assigned to the agent's id (set_agent_path: the ego's
+// arrival path from its runway and entry direction), otherwise the arrival
+// path of the agent's goal runway that passes closest to its current
+// position (other aircraft: their entry direction is unknown, the nearest
+// arrival path is the most plausible one they fly).
+class PathReferenceModel : public ReferenceModel {
+ public:
+  static constexpr double kDefaultTemperature = 100.0;  // [m]
+
+  // Throws std::invalid_argument for a non-positive or non-finite temperature.
+  PathReferenceModel(const ReferencePathSet& paths, double temperature = kDefaultTemperature);
+
+  // The path (index into the set) an agent follows; throws
+  // std::out_of_range for an index outside the set.
+  void set_agent_path(int agent_id, int path_index);
+  void clear_agent_paths() { by_agent_.clear(); }
+  double temperature() const { return temperature_; }
+  void set_temperature(double temperature);
+
+  // The path index used for `agent` at `position`, -1 when there is none
+  // (no assignment and no arrival path for its goal runway).
+  int path_for(const AgentKey& agent, const Eigen::Vector3d& position) const;
+
+  // Throws std::out_of_range when the agent has no path (see path_for).
+  void distribution(const AgentKey& agent, const Pose& start, const SuccessorTrajectories& successors,
+                    Eigen::Ref<Eigen::ArrayXd> out) const override;
+
+ private:
+  const ReferencePathSet& paths_;
+  double temperature_;
+  std::unordered_map<int, int> by_agent_;
+};
+
+}  // namespace sorts

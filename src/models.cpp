@@ -1,0 +1,76 @@
+#include "sorts/models.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace sorts {
+
+PathReferenceModel::PathReferenceModel(const ReferencePathSet& paths, double temperature) : paths_(paths) {
+  set_temperature(temperature);
+}
+
+void PathReferenceModel::set_temperature(double temperature) {
+  if (!(temperature > 0.0) || !std::isfinite(temperature)) {
+    throw std::invalid_argument("reference model: temperature must be a positive number of metres, not " +
+                                std::to_string(temperature));
+  }
+  temperature_ = temperature;
+}
+
+void PathReferenceModel::set_agent_path(int agent_id, int path_index) {
+  if (path_index < 0 || path_index >= paths_.size()) {
+    throw std::out_of_range("reference model: path index " + std::to_string(path_index) + " outside the set of " +
+                            std::to_string(paths_.size()) + " paths");
+  }
+  by_agent_[agent_id] = path_index;
+}
+
+int PathReferenceModel::path_for(const AgentKey& agent, const Eigen::Vector3d& position) const {
+  const auto it = by_agent_.find(agent.id);
+  if (it != by_agent_.end()) return it->second;
+  // Nearest arrival path of the goal runway: a handful of paths, each
+  // closest_point prunes by bounding spheres, so this costs far less than
+  // scoring the 252 primitives below.
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < paths_.size(); ++i) {
+    const ReferencePath& p = paths_.path(i);
+    if (p.kind != PathKind::kArrival || p.runway != agent.goal_runway) continue;
+    const double d = closest_point(p, position).distance;
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  return best;
+}
+
+void PathReferenceModel::distribution(const AgentKey& agent, const Pose& start, const SuccessorTrajectories& succ,
+                                      Eigen::Ref<Eigen::ArrayXd> out) const {
+  const int path = path_for(agent, start.position);
+  if (path < 0) {
+    throw std::out_of_range("reference model: no reference path for aircraft " + std::to_string(agent.id) +
+                            " (no assignment and no arrival path for runway index " +
+                            std::to_string(agent.goal_runway) + ")");
+  }
+  const ReferencePath& ref = paths_.path(path);
+  const int n = static_cast<int>(succ.x.rows());
+  double d_min = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    out(i) = mean_aligned_distance(ref, succ, i);
+    d_min = std::min(d_min, out(i));
+  }
+  // exp(-(d - d_min) / T): the best primitive gets 1, nothing underflows for
+  // the others that matter; normalised so p_r is a distribution.
+  const double inv_t = 1.0 / temperature_;
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    out(i) = std::exp(-(out(i) - d_min) * inv_t);
+    sum += out(i);
+  }
+  out /= sum;
+}
+
+}  // namespace sorts
