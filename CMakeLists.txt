@@ -89,9 +89,6 @@ target_link_libraries(sorts_standins PUBLIC sorts_core)
 
 # The planner benchmark: prints one JSON object (simulations/s, latency) for
 # fixed 2-, 3- and 4-aircraft situations with the stand-in evaluators.
-add_executable(planner_bench src/planner_bench.cpp)
-target_link_libraries(planner_bench sorts_standins sorts_core)
-target_compile_definitions(planner_bench PRIVATE SORTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ---- The roscpp planner node: a thin adapter over the core ---------------------------
 # ROS types stay here (intent service client, node); sorts_core has none.
@@ -99,6 +96,16 @@ add_executable(sorts_planner src/planner_node.cpp src/intent_client.cpp)
 target_include_directories(sorts_planner PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(sorts_planner sorts_core ${catkin_LIBRARIES})
 add_dependencies(sorts_planner ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+
+# The planner benchmark: prints one JSON object (simulations/s, latency) for
+# fixed 2-, 3- and 4-aircraft situations with the stand-in evaluators, and
+# with the real evaluators and the intent service (/intent/query) when it
+# can reach or start one.
+add_executable(planner_bench src/planner_bench.cpp src/intent_client.cpp)
+target_include_directories(planner_bench PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(planner_bench sorts_standins sorts_core ${catkin_LIBRARIES})
+target_compile_definitions(planner_bench PRIVATE SORTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(planner_bench ${PROJECT_NAME}_generate_messages_cpp)
 
 # ---- sorts._core: the core seen from Python --------------------------------------
 # Built into the devel space's Python package (for tests from the build tree)
@@ -164,4 +171,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/flight_sim_lockstep.test)
   add_rostest(test/rostest/screenshot.test)
   add_rostest(test/rostest/event_log.test)
+  add_rostest(test/rostest/planner_node.test)
+  add_rostest(test/rostest/intent_fallback.test)
 endif()

@@ -2,8 +2,19 @@
 // evaluators on fixed 2-, 3- and 4-aircraft situations around KBTP.
 // Single-threaded. Prints one JSON object:
 //   {"config": {...}, "situations": [{"name", "agents", "sims_per_s_standin",
-//    "leaves_per_s_standin", "latency_ms_median", "latency_ms_p95", ...}], ...}
-// Usage: planner_bench [--iterations N] [--batch B] [--decisions K] [--config-dir DIR]
+//    "leaves_per_s_standin", "latency_ms_median", "latency_ms_p95", ...,
+//    "decision_ms_median_50_searches_service", "decision_ms_p95_50_searches_service",
+//    "searches_in_1s_service"}], "service": {...}}
+// The *_service figures come from the deployed configuration: the real
+// evaluators (cost map, reference paths) and the intent service
+// /intent/query through the node's client (sorts::ServiceIntentModel). The
+// bench starts a ROS master and the service (`rosrun sorts intent_service`,
+// or --intent-command) when none is running, and stops what it started; when
+// the service cannot be started or does not answer, those figures are null
+// and "service.skipped" says why.
+// Usage: planner_bench [--json] [--iterations N] [--batch B] [--decisions K] [--config-dir DIR]
+//                      [--no-service] [--service-searches K] [--service-iterations N]
+//                      [--intent-command CMD] [--service-wait-s S]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,9 +25,19 @@
 #include <string>
 #include <vector>
 
+#include <signal.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <ros/ros.h>
+
 #include "sorts/baseline_planner.h"
 #include "sorts/config_yaml.h"
+#include "sorts/intent_client.h"
 #include "sorts/mcts_planner.h"
+#include "sorts/models.h"
+#include "sorts/reference_path.h"
 #include "sorts/standin_models.h"
 #include "sorts/units.h"
 
@@ -75,10 +96,85 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (idx - lo) * (v[hi] - v[lo]);
 }
 
+// A child process started with `sh -c cmd` in its own process group, so it
+// and what it spawns (roscore's rosmaster, rosrun's python) stop together.
+struct Child {
+  pid_t pid = -1;
+  std::string what;
+  static Child start(const std::string& cmd, const std::string& what) {
+    Child c;
+    c.what = what;
+    c.pid = fork();
+    if (c.pid == 0) {
+      setpgid(0, 0);
+      // Quiet: the bench's stdout is its JSON.
+      if (!freopen("/dev/null", "w", stdout)) _exit(127);
+      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    if (c.pid > 0) setpgid(c.pid, c.pid);
+    return c;
+  }
+  bool running() const {
+    if (pid <= 0) return false;
+    int status = 0;
+    return waitpid(pid, &status, WNOHANG) == 0;
+  }
+  void stop() {
+    if (pid <= 0) return;
+    kill(-pid, SIGINT);
+    for (int i = 0; i < 50 && running(); ++i) usleep(100000);
+    if (running()) kill(-pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    pid = -1;
+  }
+};
+
+template <typename F>
+bool wait_until(F ready, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (ready()) return true;
+    usleep(200000);
+  }
+  return ready();
+}
+
+struct ServiceFigures {
+  bool measured = false;
+  double median_ms = 0.0, p95_ms = 0.0, searches_1s = 0.0;
+  long fallbacks = 0;
+};
+
+std::string json_number_or_null(bool ok, double v) {
+  if (!ok) return "null";
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
+}
+
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (c == '\n') {
+      o += "\\n";
+      continue;
+    }
+    o += c;
+  }
+  return o + "\"";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int iterations = 2000, batch = 16, decisions = 20;
+  int service_searches = 50, service_iterations = 1000;
+  double service_wait_s = 60.0;
+  bool use_service = true;
+  std::string intent_command = "rosrun sorts intent_service";
   std::string config_dir = std::string(SORTS_SOURCE_DIR) + "/config";
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -97,8 +193,22 @@ int main(int argc, char** argv) {
       decisions = std::stoi(next());
     } else if (arg == "--config-dir") {
       config_dir = next();
+    } else if (arg == "--json") {
+      // The output is always one JSON object; the flag is accepted for clarity.
+    } else if (arg == "--no-service") {
+      use_service = false;
+    } else if (arg == "--service-searches") {
+      service_searches = std::stoi(next());
+    } else if (arg == "--service-iterations") {
+      service_iterations = std::stoi(next());
+    } else if (arg == "--intent-command") {
+      intent_command = next();
+    } else if (arg == "--service-wait-s") {
+      service_wait_s = std::stod(next());
     } else {
-      std::cerr << "usage: planner_bench [--iterations N] [--batch B] [--decisions K] [--config-dir DIR]\n";
+      std::cerr << "usage: planner_bench [--json] [--iterations N] [--batch B] [--decisions K] [--config-dir DIR]\n"
+                   "                     [--no-service] [--service-searches K] [--service-iterations N]\n"
+                   "                     [--intent-command CMD] [--service-wait-s S]\n";
       return 2;
     }
   }
@@ -114,6 +224,71 @@ int main(int argc, char** argv) {
     sorts::PlannerConfig config;
     config.max_iterations = iterations;
     config.batch_size = batch;
+
+    // The deployed evaluators for the service figures.
+    const sorts::CostMap cost_map = sorts::CostMap::load(config_dir + "/cost_map.bin");
+    const sorts::ReferencePathSet paths = sorts::ReferencePathSet::load(config_dir + "/reference_paths.csv", airport);
+    const sorts::CostMapValueModel real_value(cost_map);
+    const sorts::PathReferenceModel real_reference(paths);
+
+    // ROS master and intent service: use running ones, else start them.
+    std::vector<Child> children;
+    std::string skipped;
+    std::unique_ptr<sorts::ServiceIntentModel> service;
+    const std::string service_name = "/intent/query";
+    if (!use_service) {
+      skipped = "--no-service given";
+    } else {
+      int ros_argc = 1;
+      char name[] = "planner_bench";
+      char* ros_argv[] = {name, nullptr};
+      ros::init(ros_argc, ros_argv, "planner_bench",
+                ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
+      if (!ros::master::check()) {
+        std::cerr << "planner_bench: no ROS master at " << ros::master::getURI() << "; starting roscore\n";
+        children.push_back(Child::start("roscore -p " + std::to_string(ros::master::getPort()), "roscore"));
+        if (!wait_until([] { return ros::master::check(); }, 30.0)) {
+          skipped = "no ROS master at " + ros::master::getURI() + " and roscore did not start";
+        }
+      }
+      if (skipped.empty() && !ros::service::exists(service_name, false)) {
+        std::cerr << "planner_bench: " << service_name << " is not advertised; starting `" << intent_command << "`\n";
+        children.push_back(Child::start(intent_command, "intent service"));
+        Child& c = children.back();
+        wait_until([&] { return ros::service::exists(service_name, false) || !c.running(); }, service_wait_s);
+        if (!ros::service::exists(service_name, false)) {
+          skipped = c.running() ? "`" + intent_command + "` did not advertise " + service_name + " within " +
+                                      std::to_string(static_cast<int>(service_wait_s)) + " s"
+                                : "`" + intent_command + "` could not be started or exited (is the intent service "
+                                  "installed?)";
+        }
+      }
+      if (skipped.empty()) {
+        sorts::IntentClientConfig ic;
+        ic.service = service_name;
+        ic.call_deadline_ms = 5000.0;  // a benchmark measures the service, it does not fall back on it
+        service = std::make_unique<sorts::ServiceIntentModel>(ic, library.size());
+        // Probe: one decision's worth of a single query must be answered.
+        sorts::IntentBatch probe;
+        probe.num_agents = 1;
+        probe.history_length = ic.history_length;
+        probe.positions.assign(static_cast<size_t>(ic.history_length) * 3, 0.0);
+        for (int k = 0; k < ic.history_length; ++k) {
+          probe.positions[k * 3] = -6000.0 + 41.0 * k;
+          probe.positions[k * 3 + 2] = airport.pattern_altitude_msl();
+        }
+        probe.mover = {0};
+        probe.goals = {0};
+        sorts::PrimitiveRows rows(1, library.size());
+        service->begin_decision();
+        service->predict(probe, rows);
+        if (service->decision_fell_back()) {
+          skipped = service_name + " does not answer: " + service->stats().last_error;
+          service.reset();
+        }
+      }
+      if (!skipped.empty()) std::cerr << "planner_bench: skipping the service figures: " << skipped << "\n";
+    }
 
     std::ostringstream js;
     js.precision(6);
@@ -154,10 +329,48 @@ int main(int argc, char** argv) {
          << ", \"latency_ms_p95\": " << percentile(latency, 0.95) << ", \"iterations_per_decision\": "
          << sims / decisions << ", \"nodes_per_decision\": " << nodes / decisions
          << ", \"intent_calls_per_decision\": " << calls / decisions << ", \"max_depth_mean\": " << depth / decisions
-         << ", \"baseline_latency_ms_median\": " << percentile(baseline_latency, 0.5) << "}";
+         << ", \"baseline_latency_ms_median\": " << percentile(baseline_latency, 0.5);
+      ServiceFigures f;
+      if (service) {
+        sorts::PlannerConfig sc = c;
+        sc.max_iterations = service_iterations;
+        sorts::MctsPlanner sp(sc, library, airport, real_value, real_reference, *service);
+        const long fallbacks_before = service->stats().fallback_decisions;
+        std::vector<double> lat;
+        for (int k = 0; k < service_searches; ++k) {
+          sorts::Situation s = n.situation;
+          s.time = 10.0 * k;
+          service->begin_decision();
+          lat.push_back(sp.plan(s).latency_ms);
+        }
+        // Simulations in a 1 s anytime budget: the median of three searches.
+        sorts::PlannerConfig s1 = c;
+        s1.max_iterations = 0;
+        s1.max_wall_ms = 1000.0;
+        sorts::MctsPlanner p1(s1, library, airport, real_value, real_reference, *service);
+        std::vector<double> in_1s;
+        for (int k = 0; k < 3; ++k) {
+          service->begin_decision();
+          in_1s.push_back(p1.plan(n.situation).iterations);
+        }
+        f.measured = true;
+        f.median_ms = percentile(lat, 0.5);
+        f.p95_ms = percentile(lat, 0.95);
+        f.searches_1s = percentile(in_1s, 0.5);
+        f.fallbacks = service->stats().fallback_decisions - fallbacks_before;
+      }
+      js << ", \"decision_ms_median_50_searches_service\": " << json_number_or_null(f.measured, f.median_ms)
+         << ", \"decision_ms_p95_50_searches_service\": " << json_number_or_null(f.measured, f.p95_ms)
+         << ", \"searches_in_1s_service\": " << json_number_or_null(f.measured, f.searches_1s)
+         << ", \"service_fallback_decisions\": " << json_number_or_null(f.measured, f.fallbacks) << "}";
       first = false;
     }
-    js << "]}";
+    js << "], \"service\": {\"name\": " << json_string(service_name) << ", \"measured\": "
+       << (service ? "true" : "false") << ", \"searches\": " << service_searches
+       << ", \"iterations\": " << service_iterations << ", \"evaluators\": \"cost map + reference paths\""
+       << ", \"skipped\": " << (skipped.empty() ? std::string("null") : json_string(skipped)) << "}}";
+    service.reset();
+    for (Child& ch : children) ch.stop();
     std::cout << js.str() << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "planner_bench: " << e.what() << "\n";

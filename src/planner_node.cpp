@@ -36,50 +36,53 @@ namespace {
 // A rosparam tree as YAML text, so the core's strict loaders (one reader for
 // the files and the rosparams) check it: unknown keys and wrong types fail
 // with the key's name.
-void emit_yaml(const XmlRpc::XmlRpcValue& v, std::ostringstream& out, int indent) {
-  const std::string pad(static_cast<size_t>(indent), ' ');
+void emit_yaml(const XmlRpc::XmlRpcValue& cv, std::ostringstream& out) {
+  // Flow style throughout ({k: v}, [a, b]): valid YAML at any nesting depth.
+  XmlRpc::XmlRpcValue& v = const_cast<XmlRpc::XmlRpcValue&>(cv);  // XmlRpc's accessors are not const
   switch (v.getType()) {
-    case XmlRpc::XmlRpcValue::TypeStruct:
+    case XmlRpc::XmlRpcValue::TypeStruct: {
+      out << "{";
+      bool first = true;
       for (auto it = v.begin(); it != v.end(); ++it) {
-        const XmlRpc::XmlRpcValue& c = it->second;
-        out << pad << it->first << ":";
-        if (c.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
-          out << "\n";
-          emit_yaml(c, out, indent + 2);
-        } else {
-          out << " ";
-          emit_yaml(c, out, 0);
-          out << "\n";
-        }
+        out << (first ? "" : ", ") << '"' << it->first << "\": ";
+        emit_yaml(it->second, out);
+        first = false;
       }
+      out << "}";
       break;
+    }
     case XmlRpc::XmlRpcValue::TypeArray:
       out << "[";
       for (int i = 0; i < v.size(); ++i) {
         if (i) out << ", ";
-        emit_yaml(v[i], out, 0);
+        emit_yaml(v[i], out);
       }
       out << "]";
       break;
     case XmlRpc::XmlRpcValue::TypeBoolean:
-      out << (static_cast<bool>(const_cast<XmlRpc::XmlRpcValue&>(v)) ? "true" : "false");
+      out << (static_cast<bool>(v) ? "true" : "false");
       break;
     case XmlRpc::XmlRpcValue::TypeInt:
-      out << static_cast<int>(const_cast<XmlRpc::XmlRpcValue&>(v));
+      out << static_cast<int>(v);
       break;
     case XmlRpc::XmlRpcValue::TypeDouble: {
       std::ostringstream d;
       d.precision(17);
-      d << static_cast<double>(const_cast<XmlRpc::XmlRpcValue&>(v));
+      d << static_cast<double>(v);
       std::string s = d.str();
-      // Keep it a float in YAML ("2" would still parse as a number, but be explicit).
-      if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+      if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // stays a float in YAML
       out << s;
       break;
     }
-    case XmlRpc::XmlRpcValue::TypeString:
-      out << '"' << static_cast<std::string>(const_cast<XmlRpc::XmlRpcValue&>(v)) << '"';
+    case XmlRpc::XmlRpcValue::TypeString: {
+      out << '"';
+      for (char c : static_cast<std::string>(v)) {
+        if (c == '"' || c == '\\') out << '\\';
+        out << c;
+      }
+      out << '"';
       break;
+    }
     default:
       out << "null";
   }
@@ -89,7 +92,20 @@ std::string param_yaml(const ros::NodeHandle& nh, const std::string& key) {
   XmlRpc::XmlRpcValue v;
   if (!nh.getParam(key, v)) return "";
   std::ostringstream out;
-  emit_yaml(v, out, 0);
+  emit_yaml(v, out);
+  return out.str();
+}
+
+// A string rosparam; a value of another type (e.g. `runway: 08` read as the
+// integer 8) is reported rather than silently replaced by the default.
+std::string string_param(const ros::NodeHandle& nh, const std::string& key, const std::string& fallback,
+                         std::string* error) {
+  XmlRpc::XmlRpcValue v;
+  if (!nh.getParam(key, v)) return fallback;
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeString) return static_cast<std::string>(v);
+  std::ostringstream out;
+  emit_yaml(v, out);
+  if (error) *error = "~" + key + " must be a string (use type=\"str\" in launch files), not " + out.str();
   return out.str();
 }
 
@@ -124,20 +140,27 @@ class PlannerNode {
     reference_ = std::make_unique<sorts::PathReferenceModel>(
         paths_, pnh_.param("reference/temperature_m", sorts::PathReferenceModel::kDefaultTemperature));
 
-    // Planner constants: ~planner and ~baseline (config/planner.yaml loaded
-    // as rosparams); absent keys keep the core's defaults.
-    const std::string planner_yaml = param_yaml(pnh_, "planner");
-    const std::string baseline_yaml = param_yaml(pnh_, "baseline");
+    // Planner constants: ~config/planner and ~config/baseline (config/planner.yaml
+    // loaded as rosparams under ~config, since ~planner names the planner kind);
+    // absent keys keep the core's defaults.
+    const std::string planner_yaml = param_yaml(pnh_, "config/planner");
+    const std::string baseline_yaml = param_yaml(pnh_, "config/baseline");
     config_ = planner_yaml.empty() ? sorts::PlannerConfig{}
-                                   : sorts::planner_config_from_yaml(planner_yaml, "rosparam ~planner");
-    baseline_config_ = baseline_yaml.empty() ? sorts::BaselineConfig{}
-                                             : sorts::baseline_config_from_yaml(baseline_yaml, "rosparam ~baseline");
+                                   : sorts::planner_config_from_yaml(planner_yaml, "rosparam ~config/planner");
+    baseline_config_ = baseline_yaml.empty()
+                           ? sorts::BaselineConfig{}
+                           : sorts::baseline_config_from_yaml(baseline_yaml, "rosparam ~config/baseline");
 
     // Goal: runway and entry direction names -> the ego's arrival path.
-    runway_name_ = pnh_.param<std::string>("runway", "08");
-    entry_name_ = pnh_.param<std::string>("entry", "W");
-    traffic_runway_name_ = pnh_.param<std::string>("traffic_runway", "");
+    std::string type_error;
+    runway_name_ = string_param(pnh_, "runway", "08", &type_error);
+    entry_name_ = string_param(pnh_, "entry", "W", &type_error);
+    traffic_runway_name_ = string_param(pnh_, "traffic_runway", "", &type_error);
     resolve_goal();
+    if (!type_error.empty()) {
+      goal_error_ = type_error;
+      ROS_ERROR("sorts_planner %d: %s; not planning", aircraft_id_, goal_error_.c_str());
+    }
 
     std::vector<double> wind;
     pnh_.param("wind", wind, std::vector<double>{0.0, 0.0});
@@ -162,10 +185,10 @@ class PlannerNode {
     decision_pub_ = nh_.advertise<sorts::PlannerDecision>("/planner_decision", 10);
     markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/planner_tree_markers", 2);
 
-    // dynamic_reconfigure in ~planner: its parameters are ~planner/c1, ...,
-    // the same rosparams as the file's keys.
+    // dynamic_reconfigure in ~config/planner: its parameters are
+    // ~config/planner/c1, ..., the same rosparams as the file's keys.
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<sorts::PlannerNodeConfig>>(
-        ros::NodeHandle(pnh_, "planner"));
+        ros::NodeHandle(pnh_, "config/planner"));
     reconfigure_->setCallback(
         [this](sorts::PlannerNodeConfig& c, uint32_t) { on_reconfigure(c); });
     rebuild_planners();

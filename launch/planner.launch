@@ -1,0 +1,42 @@
+<!-- One planner (sorts_planner) for one autonomous aircraft, in namespace
+     planner_<aircraft_id>. Include it once per autonomous aircraft. It reads
+     /airport (airport.launch), subscribes to /traffic and answers decision
+     pictures on /aircraft_command; telemetry on /planner_decision. -->
+<launch>
+  <arg name="aircraft_id" doc="AircraftState.id of the aircraft this planner flies"/>
+  <arg name="planner" default="sorts" doc="sorts | baseline"/>
+  <arg name="runway" default="08" doc="goal runway (config/airport.yaml name)"/>
+  <arg name="entry" default="W" doc="entry direction name: picks the arrival reference path"/>
+  <arg name="traffic_runway" default="" doc="runway the other aircraft are assumed to land on ('' = ours)"/>
+  <arg name="budget" default="1000" doc="simulations per decision (~config/planner/max_iterations; 0: wall time only)"/>
+  <arg name="budget_ms" default="0.0" doc="anytime wall-time limit per search [ms] (0: none)"/>
+  <arg name="separation" default="500.0" doc="loss of separation below this horizontal distance [m]"/>
+  <arg name="intent_service" default="/intent/query"/>
+  <arg name="intent_deadline_ms" default="500.0" doc="longest wait for one batched intent call"/>
+  <arg name="reference_temperature" default="100.0" doc="p_r kernel temperature [m]"/>
+  <arg name="wind" default="[0.0, 0.0]" doc="wind [x, y] in map, m/s (intent queries, cost-map layer)"/>
+  <arg name="tree_markers" default="false" doc="publish the ego's explored futures on /planner_tree_markers"/>
+  <arg name="planner_config" default="$(find sorts)/config/planner.yaml"/>
+  <arg name="output" default="screen"/>
+
+  <group ns="planner_$(arg aircraft_id)">
+    <node pkg="sorts" type="sorts_planner" name="sorts_planner" output="$(arg output)">
+      <!-- ~config/planner/* and ~config/baseline/*: every search constant -->
+      <rosparam command="load" file="$(arg planner_config)" ns="config"/>
+      <param name="config/planner/max_iterations" value="$(arg budget)"/>
+      <param name="config/planner/max_wall_ms" value="$(arg budget_ms)"/>
+      <param name="config/planner/separation_horizontal_m" value="$(arg separation)"/>
+      <param name="config/baseline/separation_horizontal_m" value="$(arg separation)"/>
+      <param name="aircraft_id" value="$(arg aircraft_id)"/>
+      <param name="planner" value="$(arg planner)"/>
+      <param name="runway" type="str" value="$(arg runway)"/>
+      <param name="entry" type="str" value="$(arg entry)"/>
+      <param name="traffic_runway" type="str" value="$(arg traffic_runway)"/>
+      <param name="intent/service" value="$(arg intent_service)"/>
+      <param name="intent/deadline_ms" value="$(arg intent_deadline_ms)"/>
+      <param name="reference/temperature_m" value="$(arg reference_temperature)"/>
+      <rosparam param="wind" subst_value="true">$(arg wind)</rosparam>
+      <param name="tree_markers" value="$(arg tree_markers)"/>
+    </node>
+  </group>
+</launch>
