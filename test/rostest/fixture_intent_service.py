@@ -2,9 +2,10 @@
 """TEST FIXTURE, not the intent model: a small deterministic rospy server of
 /intent/query (sorts/IntentQuery) so the planner-node rostests run before the
 real intent service lands. It checks each request's shape like the real
-service must, and answers every node with a fixed distribution that depends
-on the node's mover's recent track: primitives whose vertical rate matches the
-track's climb or descent, and straight flight, are likelier.
+service must, and answers every node with a fixed, mild distribution that
+depends on the node's mover's recent track: level flight and gentle banks are
+likelier, and a little more so the vertical rate closest to the track's climb
+or descent (kept weak so that it does not feed back into endless climbs).
 ~num_primitives (252) and ~rates (7, vertical rates per airspeed/bank) fix the
 library layout; ~delay_s delays every answer (for deadline tests)."""
 import math
@@ -40,7 +41,8 @@ class FixtureIntent:
         for pid in range(self.num_primitives):
             r = pid % self.rates
             b = (pid // self.rates) % self.banks
-            w.append(math.exp(-abs(r - rate_index) - 0.3 * abs(b - self.banks // 2)))
+            w.append(math.exp(-0.15 * abs(r - rate_index) - 0.3 * abs(r - self.rates // 2)
+                              - 0.15 * abs(b - self.banks // 2)))
         total = sum(w)
         return [x / total for x in w]
 

@@ -1,0 +1,72 @@
+#!/usr/bin/env python3
+"""rostest node: closed loop. One autonomous aircraft starts on the 10 km ring
+and flies the planner's primitives in the lockstep simulator until it is in
+the landing goal region of its runway, aligned (sorts.airport in_goal, the
+same test the planner's terminal uses). Prints the track it flew."""
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+
+from sorts import airport as airport_model
+from sorts.msg import PlannerDecision, Traffic
+
+AIRCRAFT = 5
+
+
+class ClosedLoopLanding(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("check_closed_loop_landing")
+        cls.airport = airport_model.from_rosparam("/airport")
+        cls.runway = rospy.get_param("~runway", "08")
+        cls.max_sim_time = float(rospy.get_param("~max_sim_time", 900.0))
+        cls.lock = threading.Lock()
+        cls.landed_at = None
+        cls.last = None
+        cls.decisions = 0
+        cls.track = []
+        rospy.Subscriber("/planner_decision", PlannerDecision, cls.on_decision)
+        rospy.Subscriber("/traffic", Traffic, cls.on_traffic)
+
+    @classmethod
+    def on_decision(cls, msg):
+        with cls.lock:
+            cls.decisions += 1
+
+    @classmethod
+    def on_traffic(cls, msg):
+        for a in msg.aircraft:
+            if a.id != AIRCRAFT:
+                continue
+            t = msg.header.stamp.to_sec()
+            with cls.lock:
+                cls.last = (t, a.position.x, a.position.y, a.position.z)
+                if msg.decision:
+                    cls.track.append(cls.last)
+                runway = cls.airport.runway_index(cls.runway)
+                if cls.landed_at is None and cls.airport.in_goal(runway, a.position.x, a.position.y, a.position.z,
+                                                                  a.heading):
+                    cls.landed_at = t
+
+    def test_lands_from_the_ring(self):
+        # Wall-clock guard only against a hung run; the criterion is sim time.
+        deadline = time.monotonic() + 400.0
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            with self.lock:
+                if self.landed_at is not None or (self.last and self.last[0] > self.max_sim_time):
+                    break
+            time.sleep(0.2)
+        with self.lock:
+            track = ["t=%.0f (%.0f, %.0f, %.0f)" % p for p in self.track[::3]]
+            rospy.loginfo("closed loop: %d decisions; track: %s", self.decisions, "; ".join(track))
+            self.assertGreater(self.decisions, 0)
+            self.assertIsNotNone(self.landed_at, "not in the goal region by sim time %s; last %s" %
+                                 (self.max_sim_time, self.last))
+            print("landed after %.0f sim s, %d decisions" % (self.landed_at, self.decisions))
+
+
+if __name__ == "__main__":
+    rostest.rosrun("sorts", "closed_loop_landing", ClosedLoopLanding)
