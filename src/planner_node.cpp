@@ -177,6 +177,7 @@ class PlannerNode {
     if (ic.history_length < 1) throw std::runtime_error("~intent/history_length must be >= 1");
     intent_ = std::make_unique<sorts::ServiceIntentModel>(ic, library_->size());
     history_keep_ = std::max(ic.history_length, 2) + 2;
+    history_dt_ = ic.history_dt;
 
     // Publishers first: the lockstep simulator waits for our answers from
     // the first decision picture on, so they must be connected before we
@@ -203,8 +204,10 @@ class PlannerNode {
 
  private:
   struct Track {
-    std::deque<Eigen::Vector3d> samples;  // 1 Hz, oldest first
-    double last_time = -1.0;
+    std::deque<Eigen::Vector3d> samples;  // history_dt apart, oldest first
+    Eigen::Vector3d latest = Eigen::Vector3d::Zero();
+    double last_time = -1.0;         // last picture with the aircraft
+    double last_sample_time = -1.0;  // time of samples.back()
   };
 
   void resolve_goal() {
@@ -266,10 +269,18 @@ class PlannerNode {
       if (!finite_state(a)) continue;
       Track& tr = tracks_[a.id];
       // Time went backwards (simulator reset) or a long gap: start over.
-      if (tr.last_time >= 0.0 && (t < tr.last_time || t - tr.last_time > track_timeout_s_)) tr.samples.clear();
-      if (tr.last_time >= 0.0 && t == tr.last_time && !tr.samples.empty()) tr.samples.pop_back();
-      tr.samples.emplace_back(a.position.x, a.position.y, a.position.z);
-      while (static_cast<int>(tr.samples.size()) > history_keep_) tr.samples.pop_front();
+      if (tr.last_time >= 0.0 && (t < tr.last_time || t - tr.last_time > track_timeout_s_)) {
+        tr.samples.clear();
+        tr.last_sample_time = -1.0;
+      }
+      // Samples history_dt apart (the intent model's 1 Hz), whatever the
+      // picture rate; pictures in between only update `latest`.
+      tr.latest = Eigen::Vector3d(a.position.x, a.position.y, a.position.z);
+      if (tr.last_sample_time < 0.0 || t - tr.last_sample_time >= history_dt_ - 1e-3) {
+        tr.samples.push_back(tr.latest);
+        tr.last_sample_time = t;
+        while (static_cast<int>(tr.samples.size()) > history_keep_) tr.samples.pop_front();
+      }
       tr.last_time = t;
     }
     // Forget aircraft not seen for a while (removed, landed).
@@ -313,7 +324,12 @@ class PlannerNode {
       in.is_ego = ego;
       in.goal_runway = ego ? goal_runway_ : traffic_runway_;
       const auto tr = tracks_.find(a.id);
-      if (tr != tracks_.end()) in.history.assign(tr->second.samples.begin(), tr->second.samples.end());
+      if (tr != tracks_.end()) {
+        in.history.assign(tr->second.samples.begin(), tr->second.samples.end());
+        // The last sample must be "now" (Situation contract): a decision
+        // between two samples ends the track with the current position.
+        if (tr->second.last_sample_time != t) in.history.push_back(in.pose.position);
+      }
       if (in.history.empty()) in.history.push_back(in.pose.position);
       have_ego = have_ego || ego;
       situation_.agents.push_back(std::move(in));
@@ -432,6 +448,7 @@ class PlannerNode {
   Eigen::Vector2d wind_ = Eigen::Vector2d::Zero();
   double track_timeout_s_ = 5.0;
   int history_keep_ = 13;
+  double history_dt_ = 1.0;
   bool tree_markers_ = false;
   int max_marker_edges_ = 3000;
   std::unordered_map<int, Track> tracks_;

@@ -3,7 +3,8 @@
 planner decides in fallback; a decision picture without its aircraft or with
 its state NaN gets no answer (the next answer is for the next good picture),
 a NaN state of another aircraft is ignored; a planner with an unknown runway
-stays up and silent; dynamic_reconfigure changes the budget."""
+stays up and silent; dynamic_reconfigure changes the budget; a baseline
+planner answers for its aircraft."""
 import math
 import threading
 import time
@@ -41,7 +42,7 @@ class PlannerInput(unittest.TestCase):
         rospy.Subscriber("/planner_decision", PlannerDecision, cls.on(cls.telemetry))
         cls.pub = rospy.Publisher("/traffic", Traffic, queue_size=50)
         deadline = time.monotonic() + 60.0
-        while cls.pub.get_num_connections() < 2 and time.monotonic() < deadline:
+        while cls.pub.get_num_connections() < 3 and time.monotonic() < deadline:
             time.sleep(0.1)
         # ... and the planners' command publishers reach us.
         time.sleep(1.0)
@@ -131,6 +132,17 @@ class PlannerInput(unittest.TestCase):
         with self.lock:
             self.assertFalse([c for c in self.commands if c.aircraft_id == 8])
         self.assertTrue(rosnode.rosnode_ping("/planner_7/sorts_planner", max_count=1))
+
+        # The baseline planner of aircraft 3 answered the good pictures too.
+        with self.lock:
+            base = [t for t in self.telemetry if t.aircraft_id == 3]
+            base_commands = [c for c in self.commands if c.aircraft_id == 3]
+        self.assertTrue(base)
+        self.assertTrue(base_commands)
+        for t in base:
+            self.assertEqual(t.planner, "baseline")
+            self.assertTrue(0 <= t.primitive_id < 252)
+            self.assertEqual(t.intent_calls, 1)
 
 
 if __name__ == "__main__":
