@@ -4,7 +4,8 @@ planner decides in fallback; a decision picture without its aircraft or with
 its state NaN gets no answer (the next answer is for the next good picture),
 a NaN state of another aircraft is ignored; a planner with an unknown runway
 stays up and silent; dynamic_reconfigure changes the budget; a baseline
-planner answers for its aircraft."""
+planner answers for its aircraft in fallback when its service misses the
+deadline."""
 import math
 import threading
 import time
@@ -133,7 +134,14 @@ class PlannerInput(unittest.TestCase):
             self.assertFalse([c for c in self.commands if c.aircraft_id == 8])
         self.assertTrue(rosnode.rosnode_ping("/planner_7/sorts_planner", max_count=1))
 
-        # The baseline planner of aircraft 3 answered the good pictures too.
+        # The baseline planner of aircraft 3 answered the good pictures too,
+        # though its service answers after the deadline: in fallback.
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline:
+            with self.lock:
+                if len([t for t in self.telemetry if t.aircraft_id == 3]) >= 3:
+                    break
+            time.sleep(0.05)
         with self.lock:
             base = [t for t in self.telemetry if t.aircraft_id == 3]
             base_commands = [c for c in self.commands if c.aircraft_id == 3]
@@ -143,6 +151,8 @@ class PlannerInput(unittest.TestCase):
             self.assertEqual(t.planner, "baseline")
             self.assertTrue(0 <= t.primitive_id < 252)
             self.assertEqual(t.intent_calls, 1)
+        self.assertGreaterEqual(len(base), 3)
+        self.assertEqual([t.intent_fallbacks for t in base], list(range(1, len(base) + 1)))
 
 
 if __name__ == "__main__":

@@ -7,7 +7,8 @@ depends on the node's mover's recent track: level flight and gentle banks are
 likelier, and a little more so the vertical rate closest to the track's climb
 or descent (kept weak so that it does not feed back into endless climbs).
 ~num_primitives (252) and ~rates (7, vertical rates per airspeed/bank) fix the
-library layout; ~delay_s delays every answer (for deadline tests)."""
+library layout; ~delay_s delays every answer (for deadline tests); ~service
+names the service (default /intent/query)."""
 import math
 import time
 
@@ -24,7 +25,7 @@ class FixtureIntent:
         self.delay = float(rospy.get_param("~delay_s", 0.0))
         self.calls = 0
         self.rows = [self.make_row(i) for i in range(self.rates)]  # one row per observed climb class
-        rospy.Service("/intent/query", IntentQuery, self.on_query)
+        rospy.Service(rospy.get_param("~service", "/intent/query"), IntentQuery, self.on_query)
 
     def row(self, node):
         n, s = node.num_agents, node.num_steps
