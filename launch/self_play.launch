@@ -28,49 +28,49 @@
 
   <include if="$(arg intent)" file="$(find sorts)/launch/intent_service.launch"/>
 
-  <include if="$(eval 0 < agents)" file="$(find sorts)/launch/planner.launch">
+  <include if="$(eval agents > 0)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="0"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
   </include>
-  <include if="$(eval 1 < agents)" file="$(find sorts)/launch/planner.launch">
+  <include if="$(eval agents > 1)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="1"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
   </include>
-  <include if="$(eval 2 < agents)" file="$(find sorts)/launch/planner.launch">
+  <include if="$(eval agents > 2)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="2"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
   </include>
-  <include if="$(eval 3 < agents)" file="$(find sorts)/launch/planner.launch">
+  <include if="$(eval agents > 3)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="3"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
   </include>
-  <include if="$(eval 4 < agents)" file="$(find sorts)/launch/planner.launch">
+  <include if="$(eval agents > 4)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="4"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
   </include>
-  <include if="$(eval 5 < agents)" file="$(find sorts)/launch/planner.launch">
+  <include if="$(eval agents > 5)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="5"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
   </include>
-  <include if="$(eval 6 < agents)" file="$(find sorts)/launch/planner.launch">
+  <include if="$(eval agents > 6)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="6"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
   </include>
-  <include if="$(eval 7 < agents)" file="$(find sorts)/launch/planner.launch">
+  <include if="$(eval agents > 7)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="7"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>

@@ -292,7 +292,22 @@ class PlannerNode {
     if (msg->decision) decide(*msg);
   }
 
+  // The episode manager sets ~runway and ~entry before each episode; a
+  // cached read costs nothing when they have not changed.
+  void refresh_goal() {
+    std::string runway, entry;
+    if (pnh_.getParamCached("runway", runway) && pnh_.getParamCached("entry", entry) &&
+        (runway != runway_name_ || entry != entry_name_)) {
+      runway_name_ = runway;
+      entry_name_ = entry;
+      resolve_goal();
+      ROS_INFO("sorts_planner %d: goal now runway %s via entry %s", aircraft_id_, runway_name_.c_str(),
+               entry_name_.c_str());
+    }
+  }
+
   void decide(const sorts::Traffic& msg) {
+    refresh_goal();
     if (!goal_error_.empty()) {
       ROS_ERROR_THROTTLE(10.0, "sorts_planner %d: %s; not planning", aircraft_id_, goal_error_.c_str());
       return;

@@ -3,7 +3,8 @@
 For each episode it builds the scenario (random from the seed and the
 episode index, or a scenario YAML), tells each planner its goal (rosparams
 <planner_ns>/runway and <planner_ns>/entry, with planner_ns =
-~planner_namespace % aircraft id), resets the simulator with the scenario's
+~planner_namespace % aircraft id, default /planner_<id>/sorts_planner, which
+the planner node re-reads at every decision), resets the simulator with the scenario's
 wind, spawns the aircraft, judges every traffic picture, removes aircraft
 that landed or failed, and when all are decided writes the episode's rows,
 tracks (CSV), LCM log and PNG, and updates metrics.json. A progress line per
@@ -41,7 +42,7 @@ class EpisodeManager:
         self.separation = float(p("~separation_m", 500.0))
         self.max_episode = float(p("~max_episode_s", 1200.0))
         self.wall_limit = float(p("~max_episode_wall_s", 1800.0))
-        self.planner_ns = str(p("~planner_namespace", "/planner_%d"))
+        self.planner_ns = str(p("~planner_namespace", "/planner_%d/sorts_planner"))
         self.out = os.path.abspath(os.path.expanduser(str(p("~out", "out/self_play"))))
         self.airport = airport_model.from_rosparam(p("~airport_namespace", "/airport"))
         self.paths = reference_paths.load(str(p("~reference_paths", "") or config_path("reference_paths.csv")),
