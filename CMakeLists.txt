@@ -115,6 +115,7 @@ install(PROGRAMS
   scripts/flight_sim
   scripts/traffic_markers
   scripts/event_logger
+  scripts/intent_service
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Tests ------------------------------------------------------------------------
@@ -150,4 +151,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/flight_sim_lockstep.test)
   add_rostest(test/rostest/screenshot.test)
   add_rostest(test/rostest/event_log.test)
+  add_rostest(test/rostest/intent_service.test)
 endif()

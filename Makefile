@@ -37,9 +37,10 @@ demo: build
 	@$(RUN_ENV) && sorts demo --out out/demo
 
 # Generated TrajAir-format traffic (see README, "Traffic generator").
-# The default data set (deterministic; ~10 s, ~50 MB, not in git) ...
+# The default data set (deterministic; ~20 s, ~100 MB, not in git; 2000 scenes so
+# that the intent model sees enough different pilots) ...
 data: build
-	@$(RUN_ENV) && sorts data generate --out data/generated --scenes 1000 --seed 1 --overwrite --quiet
+	@$(RUN_ENV) && sorts data generate --out data/generated --scenes 2000 --seed 1 --overwrite --quiet
 
 # ... and the committed artefacts built from it: reference paths and cost map.
 artefacts: data

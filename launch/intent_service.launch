@@ -1,0 +1,18 @@
+<!-- The social module: sorts/IntentQuery at /intent/query (batched p_theta).
+     predictor: learned | constant_velocity | package.module:ClassName -->
+<launch>
+  <arg name="predictor" default="learned"/>
+  <arg name="checkpoint" default="$(find sorts)/config/intent_model.pt"/>
+  <arg name="threads" default="2"/>
+  <arg name="samples" default="20"/>
+  <arg name="temperature" default="25.0"/>
+  <arg name="seed" default="0"/>
+  <node name="intent_service" pkg="sorts" type="intent_service" output="screen" required="true">
+    <param name="predictor" value="$(arg predictor)"/>
+    <param name="checkpoint" value="$(arg checkpoint)"/>
+    <param name="threads" value="$(arg threads)"/>
+    <param name="samples" value="$(arg samples)"/>
+    <param name="temperature" value="$(arg temperature)"/>
+    <param name="seed" value="$(arg seed)"/>
+  </node>
+</launch>

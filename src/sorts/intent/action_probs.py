@@ -1,0 +1,75 @@
+"""From predicted futures to p_theta: a distribution over the motion primitives.
+
+As the paper does it: every primitive, placed at the aircraft's position
+"now" along its ground-track heading, is compared with every predicted
+future, samples aligned in time (the primitive's S samples span 0 .. 20 s
+evenly; the predicted future, with "now" as its sample at t = 0, is
+interpolated linearly at those instants). The distance is the RMS over the
+samples of the 3D distance [m]. Each predicted future j then votes with a
+softmin over primitives,
+
+    p(a) = 1/K  sum_j  exp(-d(a, j) / T) / sum_a' exp(-d(a', j) / T),
+
+so a primitive matching a likely future (one many samples agree on) gets
+most of the mass. T is the temperature in metres (default
+``DEFAULT_TEMPERATURE_M``): primitives whose futures differ by much more than T
+from every predicted future get almost nothing; ~25 m is about the RMS gap
+between neighbouring airspeeds or 2-degree banks over 20 s.
+
+The RMS (not mean) distance lets the whole batch be done with one batched
+matrix product: |P - Q|^2 = |P|^2 + |Q|^2 - 2 P.Q.
+"""
+
+import torch
+
+DEFAULT_TEMPERATURE_M = 25.0
+
+
+class PrimitiveScorer:
+    """p_theta over a primitive library for batches of predicted futures."""
+
+    def __init__(self, library, horizon, dt=1.0, temperature=DEFAULT_TEMPERATURE_M):
+        if temperature <= 0:
+            raise ValueError("temperature must be positive, got %r" % temperature)
+        self.temperature = float(temperature)
+        body = torch.as_tensor(library.body_trajectories(), dtype=torch.float32)     # (A, 3, S)
+        self.body = body.permute(0, 2, 1).contiguous()                                # (A, S, 3)
+        self.num_primitives, self.samples = self.body.shape[:2]
+        times = torch.as_tensor(library.sample_times(), dtype=torch.float32)
+        # Interpolation matrix (S, horizon + 1): future at the primitive's sample times.
+        pos = (times / dt).clamp(0, horizon)
+        lo = pos.floor().long().clamp(max=horizon - 1)
+        frac = pos - lo
+        m = torch.zeros((self.samples, horizon + 1))
+        m[torch.arange(self.samples), lo] = 1 - frac
+        m[torch.arange(self.samples), lo + 1] += frac
+        self.interp = m
+        self.horizon = horizon
+
+    def place(self, origin, heading):
+        """All primitives from poses: (B, A, S, 3) map frame (what place_all gives)."""
+        c, s = torch.cos(heading).view(-1, 1, 1), torch.sin(heading).view(-1, 1, 1)
+        bx, by, bz = self.body[..., 0], self.body[..., 1], self.body[..., 2]
+        return torch.stack((c * bx - s * by, s * bx + c * by, bz.expand_as(c * bx)), dim=-1) + origin.view(-1, 1, 1, 3)
+
+    def distances(self, futures, origin, heading):
+        """RMS distance (B, A, K) [m] of every primitive to every predicted future.
+        futures: (B, K, horizon, 3) map frame at dt .. horizon dt."""
+        futures = futures.to(torch.float32)
+        origin = origin.to(torch.float32)
+        heading = heading.to(torch.float32)
+        b, k = futures.shape[:2]
+        rel = futures - origin.view(b, 1, 1, 3)
+        full = torch.cat((rel.new_zeros((b, k, 1, 3)), rel), dim=2)                  # t = 0 is now
+        q = torch.einsum("sh,bkhd->bksd", self.interp, full)                          # (B, K, S, 3)
+        p = self.place(origin.new_zeros((b, 3)), heading)                             # (B, A, S, 3), relative
+        pf, qf = p.reshape(b, self.num_primitives, -1), q.reshape(b, k, -1)
+        d2 = (pf.pow(2).sum(-1, keepdim=True) + qf.pow(2).sum(-1).unsqueeze(1)
+              - 2.0 * torch.bmm(pf, qf.transpose(1, 2))) / self.samples
+        return d2.clamp(min=0.0).sqrt()
+
+    def probabilities(self, futures, origin, heading):
+        """p_theta (B, A): every row non-negative, summing to 1."""
+        d = self.distances(futures, origin, heading)
+        p = torch.softmax(-d / self.temperature, dim=1).mean(dim=2)
+        return p / p.sum(dim=1, keepdim=True)

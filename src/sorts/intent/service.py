@@ -1,0 +1,130 @@
+"""The /intent/query service's logic, kept free of rospy so it is testable
+without a ROS master (scripts/intent_service is the thin node around it).
+
+One request carries many tree nodes (sorts/IntentNode): per node every
+aircraft's recent track and which aircraft is to move. ``IntentService``
+checks every node, turns them into one RawBatch (the mover as ego, its
+``k`` nearest other aircraft at "now" as neighbours, every history fitted to
+the predictor's t_obs: latest samples kept, short ones padded by repeating
+the oldest), runs the predictor once on the whole batch and scores the
+primitives (``action_probs``). A malformed node refuses the whole request
+(ok = False and a message naming the node and the problem); nothing is
+evaluated then.
+"""
+
+import math
+
+import numpy as np
+import torch
+
+from sorts.intent import frames, goals
+from sorts.intent.action_probs import DEFAULT_TEMPERATURE_M, PrimitiveScorer
+from sorts.intent.features import RawBatch
+
+MAX_AGENTS = 64
+MAX_STEPS = 3600
+
+
+class RequestError(ValueError):
+    """A malformed request; the message says which node and why."""
+
+
+def _node_arrays(i, node):
+    """Checked numpy arrays of one IntentNode: (positions (A, T, 3), goals (A,), wind (2,))."""
+    a, t = int(node.num_agents), int(node.num_steps)
+    if not 1 <= a <= MAX_AGENTS:
+        raise RequestError("node %d: num_agents = %d, must be 1..%d" % (i, a, MAX_AGENTS))
+    if not 2 <= t <= MAX_STEPS:
+        raise RequestError("node %d: num_steps = %d, must be 2..%d" % (i, t, MAX_STEPS))
+    if not 0 <= int(node.ego_index) < a:
+        raise RequestError("node %d: ego_index %d is not an aircraft of the node (num_agents %d)"
+                           % (i, node.ego_index, a))
+    if not (math.isfinite(node.dt) and abs(node.dt - 1.0) < 1e-3):
+        raise RequestError("node %d: dt = %r s; the model reads 1 Hz histories (dt = 1)" % (i, node.dt))
+    pos = np.asarray(node.positions, dtype=np.float64)
+    if pos.size != a * t * 3:
+        raise RequestError("node %d: %d positions, expected num_agents x num_steps x 3 = %d"
+                           % (i, pos.size, a * t * 3))
+    if not np.isfinite(pos).all():
+        raise RequestError("node %d: positions hold NaN or infinite values" % i)
+    g = np.frombuffer(node.goals, dtype=np.int8) if isinstance(node.goals, bytes) else np.asarray(node.goals)
+    if g.size != a:
+        raise RequestError("node %d: %d goal codes, expected one per aircraft (%d)" % (i, g.size, a))
+    if ((g < goals.UNKNOWN) | (g >= goals.NUM_CODES)).any():
+        raise RequestError("node %d: goal codes must be -1..%d, got %s" % (i, goals.NUM_CODES - 1, g.tolist()))
+    wind = np.asarray(node.wind, dtype=np.float64)
+    if wind.size != 2 or not np.isfinite(wind).all():
+        raise RequestError("node %d: wind must be 2 finite numbers, got %s" % (i, wind.tolist()))
+    return pos.reshape(a, t, 3), g.astype(np.int64), wind
+
+
+def _fit(history, length):
+    """Numpy version of frames.fit_history for one (A, T, 3) array."""
+    t = history.shape[1]
+    if t >= length:
+        return history[:, t - length:]
+    return np.concatenate((np.repeat(history[:, :1], length - t, axis=1), history), axis=1)
+
+
+def nodes_to_batch(nodes, history, neighbours):
+    """RawBatch of a list of IntentNode-like objects (raises RequestError)."""
+    n = len(nodes)
+    ego = np.zeros((n, history, 3))
+    others = np.zeros((n, neighbours, history, 3))
+    mask = np.zeros((n, neighbours), bool)
+    goal = np.zeros(n, np.int64)
+    wind = np.zeros((n, 2))
+    for i, node in enumerate(nodes):
+        pos, g, w = _node_arrays(i, node)
+        pos = _fit(pos, history)
+        e = int(node.ego_index)
+        ego[i], goal[i], wind[i] = pos[e], g[e], w
+        if neighbours and pos.shape[0] > 1:
+            rest = np.delete(np.arange(pos.shape[0]), e)
+            d = np.linalg.norm(pos[rest, -1, :2] - pos[e, -1, :2], axis=1)
+            pick = rest[np.argsort(d, kind="stable")[:neighbours]]
+            others[i, :len(pick)] = pos[pick]
+            mask[i, :len(pick)] = True
+    return RawBatch(torch.from_numpy(ego), torch.from_numpy(others), torch.from_numpy(mask),
+                    torch.from_numpy(goal), torch.from_numpy(wind))
+
+
+class IntentService:
+    """p_theta for batches of tree nodes with one predictor."""
+
+    def __init__(self, predictor, library, samples=20, temperature=DEFAULT_TEMPERATURE_M, seed=0, max_nodes=4096):
+        if samples < 1:
+            raise ValueError("samples must be at least 1, got %d" % samples)
+        self.predictor = predictor
+        self.samples = int(samples)
+        self.seed = int(seed)
+        self.max_nodes = int(max_nodes)
+        self.scorer = PrimitiveScorer(library, predictor.horizon, predictor.dt, temperature)
+        self.num_primitives = self.scorer.num_primitives
+
+    @torch.no_grad()
+    def probabilities(self, nodes):
+        """(len(nodes), num_primitives) float32 numpy array; raises RequestError."""
+        if not nodes:
+            return np.zeros((0, self.num_primitives), np.float32)
+        if len(nodes) > self.max_nodes:
+            raise RequestError("%d nodes in one request, at most %d" % (len(nodes), self.max_nodes))
+        raw = nodes_to_batch(nodes, self.predictor.history_length, self.predictor.neighbours)
+        # A fixed seed per call: the same request always gets the same answer
+        # (the planner's decisions stay reproducible).
+        gen = torch.Generator().manual_seed(self.seed)
+        futures = self.predictor.predict(raw, self.samples, gen)
+        heading = frames.heading_of(raw.ego)
+        p = self.scorer.probabilities(futures, raw.ego[:, -1, :], heading)
+        p = p.numpy().astype(np.float32)
+        if not np.isfinite(p).all():
+            raise RequestError("the predictor returned non-finite futures")
+        return p / p.sum(axis=1, keepdims=True)
+
+    def handle(self, nodes):
+        """(ok, message, flat probabilities list) for a request's nodes."""
+        try:
+            p = self.probabilities(nodes)
+        except RequestError as e:
+            return False, str(e), []
+        return True, "", p.ravel()
