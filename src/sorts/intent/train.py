@@ -109,8 +109,8 @@ def train(cfg, out_dir, export=None, restart=False, quiet=False, config_dict=Non
     torch.set_num_threads(max(1, t_cfg.threads))
     torch.use_deterministic_algorithms(True)
     os.makedirs(out_dir, exist_ok=True)
-    geometry = F.AirportGeometry.from_airport(airport_model.load())
     airport = airport_model.load()
+    geometry = F.AirportGeometry.from_airport(airport)
     train_w = _subset(split_windows(cfg, "train", out_dir, airport, quiet), d_cfg.max_train_windows, t_cfg.seed)
     val_w = _subset(split_windows(cfg, "val", out_dir, airport, quiet), d_cfg.max_val_windows, t_cfg.seed)
     if len(train_w) < t_cfg.batch_size or len(val_w) == 0:
