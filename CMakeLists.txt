@@ -134,6 +134,7 @@ install(PROGRAMS
   scripts/traffic_markers
   scripts/event_logger
   scripts/episode_manager
+  scripts/intent_service
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Tests ------------------------------------------------------------------------
@@ -159,4 +160,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/intent_fallback.test)
   add_rostest(test/rostest/planner_input.test)
   add_rostest(test/rostest/closed_loop_landing.test)
+  add_rostest(test/rostest/intent_service.test)
 endif()
