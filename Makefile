@@ -3,7 +3,7 @@
 #   make test    set up, build, run every suite (gtest, pytest, rostest)
 #   make build   set up and build only
 #   make data    generate the default traffic data set (data/generated)
-#   make artefacts  rebuild config/reference_paths.csv and config/cost_map.bin from it
+#   make artefacts  rebuild config/reference_paths.csv and config/cost_map.bin (1000 scenes)
 #   make experiments  the paper's self-play table (hours; out/experiments/report.md)
 SHELL := /bin/bash
 .DEFAULT_GOAL := build
@@ -50,10 +50,12 @@ experiments: build
 data: build
 	@$(RUN_ENV) && sorts data generate --out data/generated --scenes 2000 --seed 1 --overwrite --quiet
 
-# ... and the committed artefacts built from it: reference paths and cost map.
-artefacts: data
-	@$(RUN_ENV) && sorts refpaths build --tracks data/generated --out config/reference_paths.csv \
-		&& sorts costmap build --tracks data/generated --out config/cost_map.bin
+# The committed artefacts, reference paths and cost map, from the first 1000
+# scenes of the same seed (a scene does not depend on how many are generated).
+artefacts: build
+	@$(RUN_ENV) && sorts data generate --out data/artefacts --scenes 1000 --seed 1 --overwrite --quiet \
+		&& sorts refpaths build --tracks data/artefacts --out config/reference_paths.csv \
+		&& sorts costmap build --tracks data/artefacts --out config/cost_map.bin
 
 clean:
 	rm -rf build install log out

@@ -7,7 +7,8 @@
   <arg name="samples" default="20"/>
   <arg name="temperature" default="25.0"/>
   <arg name="seed" default="0"/>
-  <node name="intent_service" pkg="sorts" type="intent_service" output="screen" required="true">
+  <arg name="required" default="true" doc="the launch ends if the service dies (self-play passes false: planners fall back)"/>
+  <node name="intent_service" pkg="sorts" type="intent_service" output="screen" required="$(arg required)">
     <param name="predictor" value="$(arg predictor)"/>
     <param name="checkpoint" value="$(arg checkpoint)"/>
     <param name="threads" value="$(arg threads)"/>

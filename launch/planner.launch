@@ -13,6 +13,7 @@
   <arg name="separation" default="500.0" doc="loss of separation below this horizontal distance [m]"/>
   <arg name="intent_service" default="/intent/query"/>
   <arg name="intent_deadline_ms" default="500.0" doc="longest wait for one batched intent call"/>
+  <arg name="intent_wait_s" default="30.0" doc="at start-up, wait this long for the intent service (0: do not wait)"/>
   <arg name="reference_temperature" default="100.0" doc="p_r kernel temperature [m]"/>
   <arg name="wind" default="[0.0, 0.0]" doc="wind [x, y] in map, m/s (intent queries, cost-map layer)"/>
   <arg name="tree_markers" default="false" doc="publish the ego's explored futures on /planner_tree_markers"/>
@@ -34,6 +35,7 @@
       <param name="traffic_runway" type="str" value="$(arg traffic_runway)"/>
       <param name="intent/service" value="$(arg intent_service)"/>
       <param name="intent/deadline_ms" value="$(arg intent_deadline_ms)"/>
+      <param name="intent/wait_s" value="$(arg intent_wait_s)"/>
       <param name="reference/temperature_m" value="$(arg reference_temperature)"/>
       <rosparam param="wind" subst_value="true">$(arg wind)</rosparam>
       <param name="tree_markers" value="$(arg tree_markers)"/>

@@ -26,7 +26,10 @@
     <arg name="decision_deadline" value="$(arg decision_deadline)"/>
   </include>
 
-  <include if="$(arg intent)" file="$(find sorts)/launch/intent_service.launch"/>
+  <!-- Not required: should the service die, planners go on with uniform p_theta and count fallbacks. -->
+  <include if="$(arg intent)" file="$(find sorts)/launch/intent_service.launch">
+    <arg name="required" value="false"/>
+  </include>
 
   <include if="$(eval agents > 0)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="0"/>

@@ -194,6 +194,13 @@ class PlannerNode {
         [this](sorts::PlannerNodeConfig& c, uint32_t) { on_reconfigure(c); });
     rebuild_planners();
 
+    // Give the intent service (a torch model loading) time to come up before
+    // the first picture, so runs do not start in fallback by accident.
+    const double wait_s = pnh_.param("intent/wait_s", 30.0);
+    if (wait_s > 0.0 && !ros::service::waitForService(ic.service, ros::Duration(wait_s))) {
+      ROS_WARN("sorts_planner %d: intent service %s not up after %.0f s; deciding with uniform p_theta until it is",
+               aircraft_id_, ic.service.c_str(), wait_s);
+    }
     traffic_sub_ = nh_.subscribe("/traffic", 20, &PlannerNode::on_traffic, this,
                                  ros::TransportHints().tcpNoDelay());
     ROS_INFO("sorts_planner: aircraft %d, %s planner, runway %s entry %s, budget %d iterations / %.0f ms, "
@@ -350,10 +357,14 @@ class PlannerNode {
       situation_.agents.push_back(std::move(in));
     }
     if (!have_ego) {
-      ROS_WARN_THROTTLE(10.0, "sorts_planner %d: aircraft %d is not in the traffic picture; waiting",
-                        aircraft_id_, aircraft_id_);
+      // Normal between episodes: say it once per absence, not per picture.
+      if (!ego_absent_) ROS_INFO("sorts_planner %d: aircraft %d is not in the traffic picture; waiting for it",
+                                 aircraft_id_, aircraft_id_);
+      ego_absent_ = true;
       return;
     }
+    if (ego_absent_) ROS_INFO("sorts_planner %d: aircraft %d is in the picture; planning", aircraft_id_, aircraft_id_);
+    ego_absent_ = false;
     intent_->begin_decision();
     sorts::Decision d;
     try {
@@ -460,6 +471,7 @@ class PlannerNode {
   std::unique_ptr<dynamic_reconfigure::Server<sorts::PlannerNodeConfig>> reconfigure_;
   std::string runway_name_, entry_name_, traffic_runway_name_, goal_error_;
   int goal_runway_ = -1, traffic_runway_ = -1;
+  bool ego_absent_ = false;
   Eigen::Vector2d wind_ = Eigen::Vector2d::Zero();
   double track_timeout_s_ = 5.0;
   int history_keep_ = 13;

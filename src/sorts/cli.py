@@ -84,30 +84,35 @@ def _cmd_airport_plot(args):
 
 
 def _cmd_demo(args):
-    """The most end-to-end job the package has so far: build the primitive
-    library, check it against the published one, and draw the airport model
-    with the successor fan of an aircraft entering from each direction."""
-    from sorts import airport, plots, primitives
+    """The package's main job with defaults, in a few minutes: a short
+    self-play experiment (2 aircraft, a few episodes of SoRTS and of the
+    baseline, headless, lockstep), its table and plots; plus the primitive
+    library checked against the published one and the airport model drawn."""
+    from sorts import airport, experiments, plots, primitives, report
 
     os.makedirs(args.out, exist_ok=True)
     library = primitives.load_library()
-    model = airport.load()
-    lib_path = os.path.join(args.out, "primitives_lib.txt")
-    primitives.write_library_text(library, lib_path, os.path.join(args.out, "primitives_index.txt"))
-    print("[demo] primitive library: %d primitives x %d samples over %.0f s -> %s"
-          % (library.size, library.samples, library.duration, lib_path))
     files = _reference_files(None)
     if files:
         result = primitives.compare(library, *files)
-        print("[demo] against the paper's library: largest difference %.3f m, mean %.3f m"
-              % (result["max_difference_m"], result["mean_difference_m"]))
-    else:
-        print("[demo] paper's library not found; comparison skipped")
-    png = os.path.join(args.out, "airport.png")
-    plots.plot_airport(model, library, png)
-    print("[demo] %s: %d runways, pattern altitude %.0f m MSL, spawn ring %.0f km -> %s"
-          % (model.name, len(model.runways), model.pattern_altitude_msl(), model.spawn_ring_radius / 1000.0, png))
-    return 0
+        print("[demo] primitive library: %d primitives; against the paper's library: largest difference %.3f m"
+              % (library.size, result["max_difference_m"]))
+    plots.plot_airport(airport.load(), library, os.path.join(args.out, "airport.png"))
+
+    sweep = os.path.join(args.out, "self_play")
+    todo = experiments.jobs(["sorts", "baseline"], [2], args.episodes, args.episodes)
+    print("[demo] self-play: %d episodes with 2 aircraft for each of sorts and baseline (logs: %s/*/chunk_*/roslaunch.log)"
+          % (args.episodes, sweep), flush=True)
+    codes = experiments.run(todo, sweep, seed=args.seed, workers=2)
+    merged = experiments.merge([sweep], os.path.join(sweep, "merged"))
+    if not merged:
+        print("sorts: the self-play runs wrote no results (see the roslaunch.log files)", file=sys.stderr)
+        return 1
+    text, png = report.write(merged, os.path.join(args.out, "report.md"))
+    print(text)
+    print("[demo] table %s, bar chart %s, episode plots %s/merged/*/episodes/ep_*.png"
+          % (os.path.join(args.out, "report.md"), png, sweep))
+    return 0 if all(code == 0 for code in codes.values()) else 1
 
 
 def _cmd_sim_bench(args):
@@ -593,6 +598,8 @@ def build_parser():
 
     demo = sub.add_parser("demo", help="the package's main job with defaults (run by make demo)")
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
+    demo.add_argument("--episodes", type=int, default=3, help="episodes per planner (default 3)")
+    demo.add_argument("--seed", type=int, default=1)
     demo.set_defaults(func=_cmd_demo)
 
     _add_data_parser(sub)

@@ -51,7 +51,7 @@ class Scenario:
 def episode_seed(seed, episode):
     """A seed per episode that depends only on (seed, episode index), so a
     resumed run replays exactly the episodes it has not finished."""
-    return zlib.crc32(("%d/%d" % (seed, episode)).encode())
+    return zlib.crc32(("%d/%d" % (seed, episode)).encode()) & 0x7FFFFFFF  # fits int32 fields
 
 
 def sector_name(airport, bearing):

@@ -43,7 +43,10 @@ class EpisodeManager:
         self.max_episode = float(p("~max_episode_s", 1200.0))
         self.wall_limit = float(p("~max_episode_wall_s", 1800.0))
         self.planner_ns = str(p("~planner_namespace", "/planner_%d/sorts_planner"))
-        self.out = os.path.abspath(os.path.expanduser(str(p("~out", "out/self_play"))))
+        # roslaunch starts nodes in $ROS_HOME; a relative out:= means the
+        # folder roslaunch was started from, which its PWD still names.
+        out = os.path.expanduser(str(p("~out", "out/self_play")))
+        self.out = out if os.path.isabs(out) else os.path.join(os.environ.get("PWD", os.getcwd()), out)
         self.airport = airport_model.from_rosparam(p("~airport_namespace", "/airport"))
         self.paths = reference_paths.load(str(p("~reference_paths", "") or config_path("reference_paths.csv")),
                                           self.airport)

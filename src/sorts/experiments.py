@@ -72,7 +72,7 @@ def run(job_list, out, seed=1, workers=2, launch_args=(), log=print):
                 if not pending:
                     return
                 job = pending.pop(0)
-            folder = os.path.join(out, job.name)
+            folder = os.path.abspath(os.path.join(out, job.name))
             os.makedirs(folder, exist_ok=True)
             cmd = ["roslaunch", "-p", str(port), "sorts", "self_play.launch", "planner:=%s" % job.planner,
                    "agents:=%d" % job.agents, "episodes:=%d" % job.count, "first_episode:=%d" % job.first,

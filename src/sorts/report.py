@@ -73,8 +73,9 @@ def bars(results, png):
                 v, (lo, hi) = 100 * m[key]["value"], m[key]["ci95"]
                 xs.append(i + (k - (len(planners) - 1) / 2) * width)
                 ys.append(v)
-                err[0].append(v - 100 * lo)
-                err[1].append(100 * hi - v)
+                # Rounding can put an interval end a hair inside the value.
+                err[0].append(max(0.0, v - 100 * lo))
+                err[1].append(max(0.0, 100 * hi - v))
             ax.bar(xs, ys, width, yerr=err, capsize=3, label=planner)
         if key == "success_rate":
             paper = [(i, PAPER[("sorts", n)]["success"]) for i, n in enumerate(agents) if ("sorts", n) in PAPER]

@@ -47,9 +47,9 @@ class IntentFallback(unittest.TestCase):
         for t in before:
             self.assertEqual(t.intent_fallbacks, 0)
             self.assertGreater(t.intent_calls, 0)
-        killed, failed = rosnode.kill_nodes(["/intent_fixture"])
+        killed, failed = rosnode.kill_nodes(["/intent_service"])
         self.assertEqual(failed, [])
-        self.assertEqual(killed, ["/intent_fixture"])
+        self.assertEqual(killed, ["/intent_service"])
         with self.lock:
             n_commands = len(self.commands)
             n_tel = len(self.telemetry)
