@@ -171,7 +171,9 @@ std::string json_string(const std::string& s) {
 
 int main(int argc, char** argv) {
   int iterations = 2000, batch = 16, decisions = 20;
-  int service_searches = 50, service_iterations = 1000;
+  // The figures: decisions of 50 searches (the paper code's budget),
+  // 20 of them, each with a cold intent cache; and searches in a 1 s budget.
+  int service_searches = 20, service_iterations = 50;
   double service_wait_s = 60.0;
   bool use_service = true;
   std::string intent_command = "rosrun sorts intent_service";
@@ -340,6 +342,7 @@ int main(int argc, char** argv) {
         for (int k = 0; k < service_searches; ++k) {
           sorts::Situation s = n.situation;
           s.time = 10.0 * k;
+          service->clear_cache();  // every decision pays for its own intent calls
           service->begin_decision();
           lat.push_back(sp.plan(s).latency_ms);
         }
@@ -350,6 +353,7 @@ int main(int argc, char** argv) {
         sorts::MctsPlanner p1(s1, library, airport, real_value, real_reference, *service);
         std::vector<double> in_1s;
         for (int k = 0; k < 3; ++k) {
+          service->clear_cache();
           service->begin_decision();
           in_1s.push_back(p1.plan(n.situation).iterations);
         }

@@ -59,6 +59,11 @@ class ServiceIntentModel : public IntentModel {
 
   // Marks the start of a decision: resets the per-decision fallback latch.
   void begin_decision();
+  // Forget every cached distribution (benchmarks measure cold decisions).
+  void clear_cache() {
+    cache_index_.clear();
+    cache_used_ = 0;
+  }
   // True when the current decision fell back at least once.
   bool decision_fell_back() const { return decision_fell_back_; }
   const IntentClientStats& stats() const { return stats_; }

@@ -58,6 +58,14 @@ def shard(all_jobs, i, n):
     return all_jobs[i::n]
 
 
+def _episodes_done(folder):
+    path = os.path.join(folder, "episodes.csv")
+    if not os.path.isfile(path):
+        return 0
+    with open(path, newline="") as f:
+        return len({row["episode"] for row in csv.DictReader(f)})
+
+
 def run(job_list, out, seed=1, workers=2, launch_args=(), log=print):
     """Run the jobs, `workers` at a time; returns {job name: exit code}."""
     pending = list(job_list)
@@ -80,6 +88,12 @@ def run(job_list, out, seed=1, workers=2, launch_args=(), log=print):
             env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port)
             with open(os.path.join(folder, "roslaunch.log"), "a") as logf:
                 code = subprocess.call(cmd, env=env, stdout=logf, stderr=subprocess.STDOUT)
+            # roslaunch exits 0 even when a required node died: count what was done.
+            done = _episodes_done(folder)
+            if code == 0 and done < job.count:
+                code = 1
+                log("%s: only %d of %d episodes finished (see %s/roslaunch.log); re-run to continue"
+                    % (job.name, done, job.count, folder))
             with lock:
                 codes[job.name] = code
                 log("[%s] %s: exit %d (%d/%d jobs, %.0f min)" % (

@@ -237,7 +237,8 @@ class FlightSimNode:
                 self.answered = set()
                 self.answer_event.clear()
                 self.decisions += 1
-            autonomous = sorted(self.misses)
+            # Copied under the lock: a removal may come in while we publish.
+            misses = sorted(self.misses.items())
         traffic = Traffic()
         traffic.header.stamp, traffic.header.frame_id = stamp, self.airport.frame_id
         traffic.aircraft = [state_message(s, stamp, self.airport.frame_id) for s in states]
@@ -261,8 +262,8 @@ class FlightSimNode:
         wall = max(time.monotonic() - self.wall_start, 1e-6)
         status.real_time_factor = (self.sim.time - self.sim_start) / wall
         status.decisions = self.decisions
-        status.aircraft_ids = autonomous
-        status.deadline_misses = [self.misses[i] for i in autonomous]
+        status.aircraft_ids = [i for i, _ in misses]
+        status.deadline_misses = [n for _, n in misses]
         self.status_pub.publish(status)
         return stamp
 
