@@ -2,43 +2,26 @@
 """rostest node: the planner uses the intent service while it runs; once the
 service is killed, every decision falls back to p_theta uniform (the
 telemetry's fallback counter grows) and the aircraft keeps getting commands."""
-import threading
-import time
 import unittest
 
 import rosnode
 import rospy
 import rostest
+from recording import Recording
 
 from sorts.msg import AircraftCommand, PlannerDecision, Traffic
 
 
-class IntentFallback(unittest.TestCase):
+class IntentFallback(Recording, unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("check_intent_fallback")
-        cls.lock = threading.Lock()
+        cls.init_recording()
         cls.commands = []
         cls.telemetry = []
         rospy.Subscriber("/aircraft_command", AircraftCommand, cls.on(cls.commands))
         rospy.Subscriber("/planner_decision", PlannerDecision, cls.on(cls.telemetry))
         rospy.Subscriber("/traffic", Traffic, lambda msg: None)  # the simulator waits for two subscribers
-
-    @classmethod
-    def on(cls, store):
-        def cb(msg):
-            with cls.lock:
-                store.append(msg)
-        return cb
-
-    def wait_for(self, what, predicate, timeout=150.0):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline and not rospy.is_shutdown():
-            with self.lock:
-                if predicate():
-                    return
-            time.sleep(0.1)
-        self.fail("timed out waiting for " + what)
 
     def test_killing_the_service_falls_back_and_keeps_deciding(self):
         self.wait_for("3 decisions with the service", lambda: len(self.telemetry) >= 3)

@@ -7,7 +7,6 @@ stays up and silent; dynamic_reconfigure changes the budget; a baseline
 planner answers for its aircraft in fallback when its service misses the
 deadline."""
 import math
-import threading
 import time
 import unittest
 
@@ -15,6 +14,7 @@ import dynamic_reconfigure.client
 import rosnode
 import rospy
 import rostest
+from recording import Recording
 
 from sorts.msg import AircraftCommand, AircraftState, PlannerDecision, Traffic
 
@@ -32,11 +32,11 @@ def state(aid, t, x0, y0, heading_deg, z=685.0, speed_kt=80.0):
     return s
 
 
-class PlannerInput(unittest.TestCase):
+class PlannerInput(Recording, unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("check_planner_input")
-        cls.lock = threading.Lock()
+        cls.init_recording()
         cls.commands = []
         cls.telemetry = []
         rospy.Subscriber("/aircraft_command", AircraftCommand, cls.on(cls.commands))
@@ -48,13 +48,6 @@ class PlannerInput(unittest.TestCase):
         # ... and the planners' command publishers reach us.
         time.sleep(1.0)
         cls.t = 0
-
-    @classmethod
-    def on(cls, store):
-        def cb(msg):
-            with cls.lock:
-                store.append(msg)
-        return cb
 
     def picture(self, decision, ego=True, ego_nan=False, other_nan=False):
         type(self).t += 1

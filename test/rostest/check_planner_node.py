@@ -2,12 +2,11 @@
 """rostest node: two sorts_planner instances answer every decision picture of
 the lockstep simulator for their own aircraft, within their budget, using the
 intent service (no fallbacks), and the tree markers come when asked for."""
-import threading
-import time
 import unittest
 
 import rospy
 import rostest
+from recording import Recording
 
 from sorts.msg import AircraftCommand, PlannerDecision, Traffic
 from visualization_msgs.msg import MarkerArray
@@ -16,11 +15,11 @@ BUDGET = 200
 IDS = (7, 9)
 
 
-class PlannerNode(unittest.TestCase):
+class PlannerNode(Recording, unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("check_planner_node")
-        cls.lock = threading.Lock()
+        cls.init_recording()
         cls.decision_stamps = []
         cls.commands = []
         cls.telemetry = []
@@ -31,26 +30,10 @@ class PlannerNode(unittest.TestCase):
         rospy.Subscriber("/traffic", Traffic, cls.on_traffic)
 
     @classmethod
-    def on(cls, store):
-        def cb(msg):
-            with cls.lock:
-                store.append(msg)
-        return cb
-
-    @classmethod
     def on_traffic(cls, msg):
         if msg.decision:
             with cls.lock:
                 cls.decision_stamps.append(msg.header.stamp)
-
-    def wait_for(self, what, predicate, timeout=150.0):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline and not rospy.is_shutdown():
-            with self.lock:
-                if predicate():
-                    return
-            time.sleep(0.1)
-        self.fail("timed out waiting for " + what)
 
     def test_both_aircraft_are_answered_within_budget(self):
         def per_aircraft(n):
