@@ -11,6 +11,7 @@
   <arg name="budget" default="1000" doc="simulations per decision (~config/planner/max_iterations; 0: wall time only)"/>
   <arg name="budget_ms" default="0.0" doc="anytime wall-time limit per search [ms] (0: none)"/>
   <arg name="separation" default="500.0" doc="loss of separation below this horizontal distance [m]"/>
+  <arg name="separation_margin" default="100.0" doc="the planner keeps separation + this [m]: what it flies differs from the primitive it checked (tracking error, the others re-planning)"/>
   <arg name="intent_service" default="/intent/query"/>
   <arg name="intent_deadline_ms" default="500.0" doc="longest wait for one batched intent call"/>
   <arg name="intent_wait_s" default="30.0" doc="at start-up, wait this long for the intent service (0: do not wait)"/>
@@ -26,8 +27,8 @@
       <rosparam command="load" file="$(arg planner_config)" ns="config"/>
       <param name="config/planner/max_iterations" value="$(arg budget)"/>
       <param name="config/planner/max_wall_ms" value="$(arg budget_ms)"/>
-      <param name="config/planner/separation_horizontal_m" value="$(arg separation)"/>
-      <param name="config/baseline/separation_horizontal_m" value="$(arg separation)"/>
+      <param name="config/planner/separation_horizontal_m" value="$(eval separation + separation_margin)"/>
+      <param name="config/baseline/separation_horizontal_m" value="$(eval separation + separation_margin)"/>
       <param name="aircraft_id" value="$(arg aircraft_id)"/>
       <param name="planner" value="$(arg planner)"/>
       <param name="runway" type="str" value="$(arg runway)"/>

@@ -11,6 +11,7 @@
   <arg name="seed" default="1" doc="episode scenarios are drawn from (seed, episode index)"/>
   <arg name="out" default="out/self_play" doc="results folder (resumes when it holds a run with the same arguments)"/>
   <arg name="separation" default="500.0" doc="loss of separation below this horizontal distance [m] (paper code: 300)"/>
+  <arg name="separation_margin" default="100.0" doc="planners keep separation + this [m] (judged: separation)"/>
   <arg name="budget" default="1000" doc="planner searches per decision"/>
   <arg name="scenario" default="" doc="scenario YAML (empty: random scenarios from the seed)"/>
   <arg name="runway" default="26" doc="goal runway of random scenarios"/>
@@ -36,48 +37,56 @@
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
+    <arg name="separation_margin" value="$(arg separation_margin)"/>
   </include>
   <include if="$(eval agents > 1)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="1"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
+    <arg name="separation_margin" value="$(arg separation_margin)"/>
   </include>
   <include if="$(eval agents > 2)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="2"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
+    <arg name="separation_margin" value="$(arg separation_margin)"/>
   </include>
   <include if="$(eval agents > 3)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="3"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
+    <arg name="separation_margin" value="$(arg separation_margin)"/>
   </include>
   <include if="$(eval agents > 4)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="4"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
+    <arg name="separation_margin" value="$(arg separation_margin)"/>
   </include>
   <include if="$(eval agents > 5)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="5"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
+    <arg name="separation_margin" value="$(arg separation_margin)"/>
   </include>
   <include if="$(eval agents > 6)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="6"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
+    <arg name="separation_margin" value="$(arg separation_margin)"/>
   </include>
   <include if="$(eval agents > 7)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="7"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
+    <arg name="separation_margin" value="$(arg separation_margin)"/>
   </include>
 
   <node pkg="sorts" type="episode_manager" name="episode_manager" output="screen" required="$(arg required)">
@@ -88,6 +97,8 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="out" value="$(arg out)"/>
     <param name="separation_m" value="$(arg separation)"/>
+    <param name="separation_margin_m" value="$(arg separation_margin)"/>
+    <param name="budget" value="$(arg budget)"/>
     <param name="scenario" value="$(arg scenario)"/>
     <param name="runway" value="$(arg runway)"/>
     <param name="compass" value="$(arg compass)"/>

@@ -41,6 +41,10 @@ class EpisodeManager:
         self.compass = bool(p("~compass", False))
         self.separation = float(p("~separation_m", 500.0))
         self.max_episode = float(p("~max_episode_s", 1200.0))
+        # What the planners were launched with (recorded, so that a resume
+        # with another budget or margin is refused rather than mixed in).
+        self.budget = int(p("~budget", 1000))
+        self.separation_margin = float(p("~separation_margin_m", 0.0))
         self.wall_limit = float(p("~max_episode_wall_s", 1800.0))
         self.planner_ns = str(p("~planner_namespace", "/planner_%d/sorts_planner"))
         # roslaunch starts nodes in $ROS_HOME; a relative out:= means the
@@ -53,7 +57,8 @@ class EpisodeManager:
         config = {"agents": self.agents, "planner": self.planner, "episodes": self.episodes,
                   "first_episode": self.first_episode, "seed": self.seed,
                   "scenario": self.scenario_file, "runway": self.runway, "compass": self.compass,
-                  "separation_m": self.separation, "max_episode_s": self.max_episode}
+                  "separation_m": self.separation, "max_episode_s": self.max_episode,
+                  "budget": self.budget, "separation_margin_m": self.separation_margin}
         self.store = results.ResultStore(self.out, config)
 
         self.pictures = queue.Queue()

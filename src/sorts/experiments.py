@@ -35,10 +35,13 @@ class Job:
 
 
 def jobs(planners, agents, episodes, chunk):
+    """Every (planner, agents) cell split into chunks, ordered chunk by chunk
+    (the first chunk of every cell, then the second, ...), so that a sweep
+    stopped part-way, or a shard, still covers every cell of the table."""
     out = []
-    for planner in planners:
-        for n in agents:
-            for first in range(0, episodes, chunk):
+    for first in range(0, episodes, chunk):
+        for planner in planners:
+            for n in agents:
                 out.append(Job(planner, n, first, min(chunk, episodes - first)))
     return out
 

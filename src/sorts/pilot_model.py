@@ -55,7 +55,7 @@ def sample_pilot(rng, airport):
     """A random pilot, centred on the airport's published pattern geometry
     (AC 90-66C: downwind 1/2 to 1 nmi, base about 45 degrees past the
     threshold), with the spread the real KBTP tracks show (downwind legs from
-    0.7 to 3 km out, bases 0.6 to 4.5 km past the threshold, wider patterns
+    0.7 to 3 km out, bases 0.4 to 3.6 km past the threshold, wider patterns
     with later bases)."""
     pat = airport.pattern
     cruise = rng.uniform(95.0, 118.0) * KT
@@ -63,9 +63,12 @@ def sample_pilot(rng, airport):
     approach = rng.uniform(63.0, 75.0) * KT
     offset = float(np.clip(pat.downwind_offset * rng.lognormal(0.0, 0.38), 600.0, 3200.0))
     # Turning base "about 45 degrees past the threshold" ties the base distance
-    # to the downwind offset; KBTP pilots turn a little later than that.
+    # to the downwind offset. The 13 real KBTP arrivals that fly a downwind
+    # (../shared/reference) have log(base / offset) of mean -0.01 and sd 0.43:
+    # on average the 45-degree rule, but 2 of 13 turn base within 15 s of
+    # passing abeam the threshold (426 and 563 m past it) and some fly 1.8x.
     ratio = pat.base_extension / pat.downwind_offset
-    base = float(np.clip(offset * ratio * rng.lognormal(0.25, 0.3), 500.0, 4800.0))
+    base = float(np.clip(offset * ratio * rng.lognormal(0.0, 0.43), 350.0, 4800.0))
     # Mostly the track ends near the threshold; sometimes coverage is lost on final.
     end = rng.uniform(0.0, 150.0) if rng.random() < 0.8 else rng.uniform(150.0, 1200.0)
     return PilotParams(

@@ -58,7 +58,8 @@ class ResultStore:
             return
         with open(path) as f:
             old = json.load(f)
-        keys = ("agents", "planner", "seed", "scenario", "separation_m", "runway", "compass", "max_episode_s")
+        keys = ("agents", "planner", "seed", "scenario", "separation_m", "runway", "compass", "max_episode_s",
+                "budget", "separation_margin_m")
         diff = {k: (old.get(k), self.config.get(k)) for k in keys if old.get(k) != self.config.get(k)}
         if diff:
             raise ValueError("%s holds a run with other arguments %s; resume with the same ones or use another "

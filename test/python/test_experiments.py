@@ -13,6 +13,9 @@ def test_jobs_and_shards_cover_the_sweep_once():
     parts = [experiments.shard(all_jobs, i, 5) for i in range(5)]
     assert sorted(j.name for p in parts for j in p) == sorted(j.name for j in all_jobs)
     assert sum(j.count for j in all_jobs if j.planner == "sorts" and j.agents == 3) == 100
+    # Chunk by chunk: the first six jobs are the first chunk of every cell.
+    assert {(j.planner, j.agents, j.first) for j in all_jobs[:6]} == {
+        (p, n, 0) for p in ("sorts", "baseline") for n in (2, 3, 4)}
     assert experiments.parse_shard("1/4") == (1, 4)
     with pytest.raises(ValueError):
         experiments.parse_shard("4/4")

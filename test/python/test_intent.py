@@ -159,21 +159,28 @@ def test_long_straight_level_final_puts_most_mass_on_straight_level_at_its_speed
     assert sl == pytest.approx(float(p.max()))
 
 
-def test_downwind_past_abeam_the_threshold_left_turns_gain_mass(library, learned_service, cv_service):
+def test_downwind_abeam_the_threshold_left_turns_gain_mass(library, learned_service, cv_service):
     # Runway 08's left-traffic downwind lies north (+y, 0.75 nmi out), flown west at
-    # pattern altitude. The pattern turns base about 1400 m past the threshold
-    # (airport.yaml), i.e. beyond the 20 s horizon when exactly abeam it; 1000 m past
-    # abeam (the threshold 36 degrees behind the wing) the left base turn is due within
-    # the horizon, while at midfield it is not.
+    # pattern altitude. Abeam the threshold the base turn comes next: some pilots turn
+    # within the 20 s horizon (the real KBTP tracks have bases 426 and 563 m past it),
+    # so left turns gain mass over midfield, where no turn is due, and over right turns;
+    # 1000 m past abeam (threshold 36 degrees behind the wing) the left turn dominates.
     def p_at(x, srv):
         hist = straight((x, 1390.0, 380.0 + 305.0), math.pi, 85 * KT)
         return srv.probabilities([make_node([hist], node_goals=[0], wind=(-2.0, 0.0))])[0]
 
-    late, midfield = p_at(-1000.0, learned_service), p_at(735.0, learned_service)
-    left = group_mass(library, late, lambda s: s.bank > 0)
-    assert left > 1.5 * group_mass(library, late, lambda s: s.bank < 0)
-    assert left > group_mass(library, midfield, lambda s: s.bank > 0) + 0.1
-    assert left > group_mass(library, p_at(-1000.0, cv_service), lambda s: s.bank > 0) + 0.1
+    def left(p):
+        return group_mass(library, p, lambda s: s.bank > 0)
+
+    def right(p):
+        return group_mass(library, p, lambda s: s.bank < 0)
+
+    abeam, midfield, late = (p_at(x, learned_service) for x in (0.0, 735.0, -1000.0))
+    assert left(abeam) > left(midfield) + 0.01
+    assert left(abeam) > right(abeam) + 0.02
+    assert left(abeam) > left(p_at(0.0, cv_service)) + 0.01
+    assert left(late) > 1.5 * right(late)
+    assert left(late) > left(abeam) + 0.1
 
 
 # ---- the service's request handling -----------------------------------------------------------
