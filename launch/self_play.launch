@@ -97,8 +97,6 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="out" value="$(arg out)"/>
     <param name="separation_m" value="$(arg separation)"/>
-    <param name="separation_margin_m" value="$(arg separation_margin)"/>
-    <param name="budget" value="$(arg budget)"/>
     <param name="scenario" value="$(arg scenario)"/>
     <param name="runway" value="$(arg runway)"/>
     <param name="compass" value="$(arg compass)"/>

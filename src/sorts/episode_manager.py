@@ -41,12 +41,14 @@ class EpisodeManager:
         self.compass = bool(p("~compass", False))
         self.separation = float(p("~separation_m", 500.0))
         self.max_episode = float(p("~max_episode_s", 1200.0))
-        # What the planners were launched with (recorded, so that a resume
-        # with another budget or margin is refused rather than mixed in).
-        self.budget = int(p("~budget", 1000))
-        self.separation_margin = float(p("~separation_margin_m", 0.0))
         self.wall_limit = float(p("~max_episode_wall_s", 1800.0))
         self.planner_ns = str(p("~planner_namespace", "/planner_%d/sorts_planner"))
+        # What the first planner searches with, read from its own parameters
+        # (roslaunch sets them before any node starts), so that a resume with
+        # another budget or margin is refused rather than mixed in.
+        search = p(self.planner_ns % 0 + "/config/planner", {})
+        self.budget = int(search.get("max_iterations", 0))
+        self.separation_margin = float(search.get("separation_horizontal_m", self.separation)) - self.separation
         # roslaunch starts nodes in $ROS_HOME; a relative out:= means the
         # folder roslaunch was started from, which its PWD still names.
         out = os.path.expanduser(str(p("~out", "out/self_play")))

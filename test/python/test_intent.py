@@ -181,6 +181,7 @@ def test_downwind_abeam_the_threshold_left_turns_gain_mass(library, learned_serv
     assert left(abeam) > left(p_at(0.0, cv_service)) + 0.01
     assert left(late) > 1.5 * right(late)
     assert left(late) > left(abeam) + 0.1
+    assert left(late) > left(p_at(-1000.0, cv_service)) + 0.1
 
 
 # ---- the service's request handling -----------------------------------------------------------
