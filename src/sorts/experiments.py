@@ -6,6 +6,12 @@ self_play.launch` jobs, several at once, each with its own ROS master port.
 (Slurm, Ray) can run the sweep in pieces; `merge` then joins the chunk
 folders into one folder per (planner, aircraft), which `sorts report` reads.
 Each chunk folder resumes on its own, so a re-run continues where it stopped.
+
+To stop a sweep cleanly, interrupt the runner itself (Ctrl-C, or SIGTERM to
+the `sorts experiments run` process): it starts no further job and passes the
+interrupt on to the roslaunch jobs it is running. Or create the file
+OUT/STOP: running jobs finish their chunk, no new job starts, and the file is
+removed when the runner exits so that the next run goes on.
 """
 
 import csv
@@ -13,6 +19,7 @@ import dataclasses
 import json
 import os
 import shutil
+import signal
 import subprocess
 import threading
 import time
@@ -20,6 +27,9 @@ import time
 from sorts import results
 
 BASE_PORT = 11411
+STOP_FILE = "STOP"
+# Exit code of a job the runner did not start because it was told to stop.
+NOT_STARTED = None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -69,28 +79,48 @@ def _episodes_done(folder):
         return len({row["episode"] for row in csv.DictReader(f)})
 
 
-def run(job_list, out, seed=1, workers=2, launch_args=(), log=print):
-    """Run the jobs, `workers` at a time; returns {job name: exit code}."""
+def roslaunch_command(job, folder, port, seed, launch_args):
+    return ["roslaunch", "-p", str(port), "sorts", "self_play.launch", "planner:=%s" % job.planner,
+            "agents:=%d" % job.agents, "episodes:=%d" % job.count, "first_episode:=%d" % job.first,
+            "seed:=%d" % seed, "out:=%s" % folder] + list(launch_args)
+
+
+def run(job_list, out, seed=1, workers=2, launch_args=(), log=print, command=roslaunch_command):
+    """Run the jobs, `workers` at a time; returns {job name: exit code}, with
+    NOT_STARTED for the jobs left out after a stop (see the module text).
+    `command(job, folder, port, seed, launch_args)` gives a job's argv."""
     pending = list(job_list)
     codes = {}
+    running = {}
     lock = threading.Lock()
+    stopping = threading.Event()
+    stop_file = os.path.join(out, STOP_FILE)
     start = time.monotonic()
+
+    def should_stop():
+        if not stopping.is_set() and os.path.exists(stop_file):
+            log("%s exists: running jobs finish, no new job starts" % stop_file)
+            stopping.set()
+        return stopping.is_set()
 
     def worker(slot):
         port = BASE_PORT + 10 * slot
         while True:
             with lock:
-                if not pending:
+                if not pending or should_stop():
                     return
                 job = pending.pop(0)
             folder = os.path.abspath(os.path.join(out, job.name))
             os.makedirs(folder, exist_ok=True)
-            cmd = ["roslaunch", "-p", str(port), "sorts", "self_play.launch", "planner:=%s" % job.planner,
-                   "agents:=%d" % job.agents, "episodes:=%d" % job.count, "first_episode:=%d" % job.first,
-                   "seed:=%d" % seed, "out:=%s" % folder] + list(launch_args)
             env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port)
             with open(os.path.join(folder, "roslaunch.log"), "a") as logf:
-                code = subprocess.call(cmd, env=env, stdout=logf, stderr=subprocess.STDOUT)
+                proc = subprocess.Popen(command(job, folder, port, seed, launch_args), env=env,
+                                        stdout=logf, stderr=subprocess.STDOUT)
+                with lock:
+                    running[job.name] = proc
+                code = proc.wait()
+                with lock:
+                    del running[job.name]
             # roslaunch exits 0 even when a required node died: count what was done.
             done = _episodes_done(folder)
             if code == 0 and done < job.count:
@@ -103,11 +133,35 @@ def run(job_list, out, seed=1, workers=2, launch_args=(), log=print):
                     time.strftime("%H:%M:%S"), job.name, code, len(codes), len(job_list),
                     (time.monotonic() - start) / 60.0))
 
-    threads = [threading.Thread(target=worker, args=(k,), daemon=True) for k in range(max(1, workers))]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
+    def interrupt(signum, _frame):
+        if not stopping.is_set():
+            log("sorts: %s, stopping: no new job starts, running jobs are interrupted "
+                "(re-run the same command to continue)" % signal.Signals(signum).name)
+        stopping.set()
+        with lock:
+            for proc in running.values():
+                if proc.poll() is None:
+                    proc.send_signal(signal.SIGINT)
+
+    # Signal handlers can only be set from the main thread (tests may call run elsewhere).
+    handlers = {}
+    if threading.current_thread() is threading.main_thread():
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            handlers[sig] = signal.signal(sig, interrupt)
+    try:
+        threads = [threading.Thread(target=worker, args=(k,), daemon=True) for k in range(max(1, workers))]
+        for t in threads:
+            t.start()
+        for t in threads:
+            while t.is_alive():
+                t.join(0.5)
+    finally:
+        for sig, handler in handlers.items():
+            signal.signal(sig, handler)
+        if os.path.exists(stop_file):
+            os.remove(stop_file)
+    for job in job_list:
+        codes.setdefault(job.name, NOT_STARTED)
     return codes
 
 

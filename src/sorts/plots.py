@@ -7,8 +7,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+# One colour per runway's pattern, so that 08's and 26's legs can be told apart.
+PATTERN_COLOURS = ("orange", "tab:purple", "tab:brown", "tab:olive")
+
+
 def _draw_airport(ax, airport):
     for i, rwy in enumerate(airport.runways):
+        colour = PATTERN_COLOURS[i % len(PATTERN_COLOURS)]
         end = rwy.departure_end()
         ax.plot([rwy.threshold[0] / 1e3, end[0] / 1e3], [rwy.threshold[1] / 1e3, end[1] / 1e3],
                 color="k", lw=4, solid_capstyle="butt")
@@ -17,9 +22,9 @@ def _draw_airport(ax, airport):
         legs = airport.pattern_legs(i)
         pts = np.array([legs.entry_start, legs.downwind_entry, legs.base_start, legs.final_start,
                         legs.threshold]) / 1e3
-        ax.plot(pts[:, 0], pts[:, 1], color="orange", lw=1.2, label="pattern %s" % rwy.name)
+        ax.plot(pts[:, 0], pts[:, 1], color=colour, lw=1.2, label="pattern %s" % rwy.name)
         up = np.array([end, legs.crosswind_end, legs.downwind_entry]) / 1e3
-        ax.plot(up[:, 0], up[:, 1], color="orange", lw=1.2, ls=":")
+        ax.plot(up[:, 0], up[:, 1], color=colour, lw=1.2, ls=":")
         g = airport.goal
         d, n = rwy.direction(), np.array([-rwy.direction()[1], rwy.direction()[0]])
         corners = [rwy.threshold - a * d + c * n for a, c in

@@ -1,5 +1,9 @@
 """The sweep's jobs, shards and merge, and the report table (no ROS needed)."""
 import json
+import signal
+import subprocess
+import sys
+import time
 
 import pytest
 
@@ -34,3 +38,63 @@ def test_merge_joins_chunks_and_report_reads_them(tmp_path):
     text, png = report.write([str(tmp_path / "merged")], str(tmp_path / "report.md"))
     assert "| 2 | sorts | 4 | 87.5 [" in text and "| 96.5 |" in text
     assert (tmp_path / "report.png").stat().st_size > 5000
+
+
+def _job_that_writes(n_episodes, touch_stop=False):
+    """A stand-in for one roslaunch job: a real subprocess that writes the
+    episodes.csv rows a finished chunk has (and optionally asks the sweep to stop)."""
+    def command(job, folder, port, seed, launch_args):
+        script = ("import os, sys\n"
+                  "open(os.path.join(sys.argv[1], 'episodes.csv'), 'w').write("
+                  "'episode\\n' + ''.join('%%d\\n' %% e for e in range(%d)))\n" % n_episodes)
+        if touch_stop:
+            script += "open(os.path.join(sys.argv[1], '..', '..', 'STOP'), 'w').close()\n"
+        return [sys.executable, "-c", script, folder]
+    return command
+
+
+def test_run_counts_short_chunks_as_failed(tmp_path):
+    todo = experiments.jobs(["sorts"], [2], episodes=4, chunk=2)
+    codes = experiments.run(todo, str(tmp_path), workers=2, log=lambda *_: None, command=_job_that_writes(1))
+    assert codes == {"sorts_2/chunk_0000": 1, "sorts_2/chunk_0002": 1}
+    codes = experiments.run(todo, str(tmp_path), workers=2, log=lambda *_: None, command=_job_that_writes(2))
+    assert set(codes.values()) == {0}
+
+
+def test_stop_file_lets_running_jobs_finish_and_starts_no_more(tmp_path):
+    todo = experiments.jobs(["sorts", "baseline"], [2, 3], episodes=2, chunk=2)
+    messages = []
+    codes = experiments.run(todo, str(tmp_path), workers=1, log=messages.append,
+                            command=_job_that_writes(2, touch_stop=True))
+    assert codes[todo[0].name] == 0
+    assert [codes[j.name] for j in todo[1:]] == [experiments.NOT_STARTED] * 3
+    assert any("STOP" in m for m in messages)
+    # The stop file is gone, so the same sweep run again goes on.
+    assert not (tmp_path / experiments.STOP_FILE).exists()
+    codes = experiments.run(todo, str(tmp_path), workers=1, log=messages.append, command=_job_that_writes(2))
+    assert set(codes.values()) == {0}
+
+
+def test_interrupting_the_runner_interrupts_its_jobs_and_starts_no_more(tmp_path):
+    # The runner in its own process, as `sorts experiments run` is, with jobs
+    # that would take a minute; SIGINT to the runner alone must end it all.
+    driver = (
+        "import json, sys, time\n"
+        "from sorts import experiments\n"
+        "todo = experiments.jobs(['sorts'], [2, 3, 4], episodes=1, chunk=1)\n"
+        "sleep = lambda job, folder, port, seed, args: [sys.executable, '-c', 'import time; time.sleep(60)']\n"
+        "codes = experiments.run(todo, sys.argv[1], workers=2, log=lambda m: print(m, flush=True), command=sleep)\n"
+        "print(json.dumps(codes))\n")
+    proc = subprocess.Popen([sys.executable, "-c", driver, str(tmp_path)], stdout=subprocess.PIPE, text=True)
+    # Each job's log is opened just before the job starts.
+    logs = [tmp_path / name / "chunk_0000" / "roslaunch.log" for name in ("sorts_2", "sorts_3")]
+    deadline = time.monotonic() + 30.0
+    while not all(p.exists() for p in logs) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=20)
+    codes = json.loads(out.strip().splitlines()[-1])
+    assert "stopping" in out
+    assert codes["sorts_4/chunk_0000"] is None  # never started
+    assert codes["sorts_2/chunk_0000"] != 0 and codes["sorts_3/chunk_0000"] != 0

@@ -1,0 +1,134 @@
+"""The self-play experiments and what reads them: `sorts experiments run | merge`,
+`sorts report`, `sorts replay` and `sorts demo`."""
+
+import os
+import sys
+
+from sorts.commands import arguments
+from sorts.commands.models import reference_files
+
+
+def _cmd_experiments_run(args):
+    from sorts import experiments
+
+    todo = experiments.jobs(args.planners, args.agents, args.episodes, args.chunk)
+    if args.shard:
+        todo = experiments.shard(todo, *experiments.parse_shard(args.shard))
+    print("%d jobs (%s) on %d workers -> %s" % (len(todo), ", ".join(j.name for j in todo), args.workers, args.out))
+    codes = experiments.run(todo, args.out, seed=args.seed, workers=args.workers, launch_args=args.launch_arg)
+    failed = [name for name, code in codes.items() if code not in (0, experiments.NOT_STARTED)]
+    left = [name for name, code in codes.items() if code is experiments.NOT_STARTED]
+    if not args.shard:
+        merged = experiments.merge([args.out], os.path.join(args.out, "merged"))
+        print("merged into %s" % ", ".join(merged))
+    if left:
+        print("sorts: stopped with %d jobs not started; run the same command again to continue" % len(left),
+              file=sys.stderr)
+    if failed:
+        print("sorts: %d jobs failed: %s (see their roslaunch.log)" % (len(failed), ", ".join(failed)), file=sys.stderr)
+    return 1 if failed or left else 0
+
+
+def _cmd_experiments_merge(args):
+    from sorts import experiments
+
+    for folder in experiments.merge(args.dirs, args.out):
+        print("merged", folder)
+    return 0
+
+
+def _cmd_report(args):
+    from sorts import report
+
+    text, png = report.write(args.dirs, args.out)
+    print(text)
+    print("wrote %s and %s" % (args.out, png))
+    return 0
+
+
+def _cmd_replay(args):
+    from sorts import airport, event_log, replay
+
+    log = event_log.read(args.log)
+    print("%s: %s" % (args.log, replay.summary(log)))
+    if args.rviz:
+        replay.to_rviz(log, args.speed)
+    else:
+        out = args.out or (os.path.splitext(args.log)[0] + ".png")
+        replay.plot(log, airport.load(), arguments.output_file(out), title=os.path.basename(args.log))
+        print("wrote", out)
+    return 0
+
+
+def _cmd_demo(args):
+    """The package's main job with defaults, in a few minutes: a short
+    self-play experiment (2 aircraft, a few episodes of SoRTS and of the
+    baseline, headless, lockstep), its table and plots; plus the primitive
+    library checked against the published one and the airport model drawn."""
+    from sorts import airport, experiments, plots, primitives, report
+
+    os.makedirs(args.out, exist_ok=True)
+    library = primitives.load_library()
+    files = reference_files(None)
+    if files:
+        result = primitives.compare(library, *files)
+        print("[demo] primitive library: %d primitives; against the paper's library: largest difference %.3f m"
+              % (library.size, result["max_difference_m"]))
+    plots.plot_airport(airport.load(), library, os.path.join(args.out, "airport.png"))
+
+    sweep = os.path.join(args.out, "self_play")
+    todo = experiments.jobs(["sorts", "baseline"], [2], args.episodes, args.episodes)
+    print("[demo] self-play: %d episodes with 2 aircraft for each of sorts and baseline (logs: %s/*/chunk_*/roslaunch.log)"
+          % (args.episodes, sweep), flush=True)
+    codes = experiments.run(todo, sweep, seed=args.seed, workers=2)
+    merged = experiments.merge([sweep], os.path.join(sweep, "merged"))
+    if not merged:
+        print("sorts: the self-play runs wrote no results (see the roslaunch.log files)", file=sys.stderr)
+        return 1
+    text, png = report.write(merged, os.path.join(args.out, "report.md"))
+    print(text)
+    print("[demo] table %s, bar chart %s, episode plots %s/merged/*/episodes/ep_*.png"
+          % (os.path.join(args.out, "report.md"), png, sweep))
+    return 0 if all(code == 0 for code in codes.values()) else 1
+
+
+def add_commands(sub):
+    """`sorts experiments run | merge`, `sorts report`, `sorts replay`, `sorts demo`."""
+    rep = sub.add_parser("replay", help="re-draw a run from its LCM event log")
+    rep.add_argument("log", help="LCM log file written by the event_logger node")
+    rep.add_argument("--out", help="PNG of the tracks (default: LOG with .png)")
+    rep.add_argument("--rviz", action="store_true", help="re-publish the traffic on /traffic for rviz instead")
+    rep.add_argument("--speed", type=float, default=1.0, help="--rviz playback speed (default 1)")
+    rep.set_defaults(func=_cmd_replay)
+
+    rpt = sub.add_parser("report", help="the paper's self-play table and bar charts from experiment folders")
+    rpt.add_argument("dirs", nargs="+", help="folders holding metrics.json (or folders of such folders)")
+    rpt.add_argument("--out", type=arguments.output_file, default="out/report.md",
+                     help="markdown file (a PNG goes beside it)")
+    rpt.set_defaults(func=_cmd_report)
+
+    exp = sub.add_parser("experiments", help="the self-play sweep (planners x aircraft counts)")
+    exp_sub = exp.add_subparsers(dest="action", metavar="ACTION")
+    exp_sub.required = True
+    run = exp_sub.add_parser("run", help="run the sweep as roslaunch jobs, --workers at a time")
+    run.add_argument("--out", required=True, help="sweep folder: <planner>_<agents>/chunk_<first>/ per job")
+    run.add_argument("--planners", nargs="+", default=["sorts", "baseline"])
+    run.add_argument("--agents", nargs="+", type=arguments.positive_int, default=[2, 3, 4])
+    run.add_argument("--episodes", type=arguments.positive_int, default=100, help="episodes per (planner, agents) (default 100)")
+    run.add_argument("--chunk", type=arguments.positive_int, default=25, help="episodes per job (default 25)")
+    run.add_argument("--seed", type=int, default=1)
+    run.add_argument("--workers", type=arguments.positive_int, default=2, help="jobs at once, each with its own ROS master")
+    run.add_argument("--shard", help="i/n: run only every n-th job starting at i (cluster job arrays)")
+    run.add_argument("--launch-arg", action="append", default=[], metavar="NAME:=VALUE",
+                     help="extra self_play.launch argument, repeatable")
+    run.set_defaults(func=_cmd_experiments_run)
+    mrg = exp_sub.add_parser("merge", help="join shard / chunk folders into one folder per (planner, agents)")
+    mrg.add_argument("dirs", nargs="+")
+    mrg.add_argument("--out", required=True)
+    mrg.set_defaults(func=_cmd_experiments_merge)
+
+    demo = sub.add_parser("demo", help="the package's main job with defaults (run by make demo)")
+    demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
+    demo.add_argument("--episodes", type=arguments.positive_int, default=3, help="episodes per planner (default 3)")
+    demo.add_argument("--seed", type=int, default=1)
+    demo.set_defaults(func=_cmd_demo)
