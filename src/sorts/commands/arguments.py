@@ -36,21 +36,25 @@ def fraction(text):
     return value
 
 
-def positive_int(text):
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError("expected a positive integer, got %r" % text)
-    return value
+def _int_at_least(minimum, what):
+    def check(text):
+        try:
+            value = int(text)
+        except ValueError:
+            value = minimum - 1
+        if value < minimum:
+            raise argparse.ArgumentTypeError("expected a %s integer, got %r" % (what, text))
+        return value
+    return check
 
 
-def non_negative_int(text):
-    try:
-        value = int(text)
-    except ValueError:
-        value = -1
-    if value < 0:
-        raise argparse.ArgumentTypeError("expected a non-negative integer, got %r" % text)
-    return value
+positive_int = _int_at_least(1, "positive")
+non_negative_int = _int_at_least(0, "non-negative")
+
+
+def command_group(sub, name, help_text):
+    """`sorts NAME ACTION ...`: a command whose actions are sub-commands; returns
+    the action's sub-parsers."""
+    group = sub.add_parser(name, help=help_text).add_subparsers(dest="action", metavar="ACTION")
+    group.required = True
+    return group

@@ -53,9 +53,7 @@ def _cmd_data_plot(args):
 
 def add_commands(sub):
     """`sorts data generate | compare-real | plot`."""
-    data = sub.add_parser("data", help="generated TrajAir-format traffic")
-    data_sub = data.add_subparsers(dest="action", metavar="ACTION")
-    data_sub.required = True
+    data_sub = arguments.command_group(sub, "data", "generated TrajAir-format traffic")
     gen = data_sub.add_parser("generate", help="generate scenes of pattern traffic (TrajAir format)")
     gen.add_argument("--out", required=True, help="output folder (train/, val/, test/, manifest.json)")
     gen.add_argument("--scenes", type=arguments.positive_int, required=True, help="number of scenes")

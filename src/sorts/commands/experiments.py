@@ -107,9 +107,7 @@ def add_commands(sub):
                      help="markdown file (a PNG goes beside it)")
     rpt.set_defaults(func=_cmd_report)
 
-    exp = sub.add_parser("experiments", help="the self-play sweep (planners x aircraft counts)")
-    exp_sub = exp.add_subparsers(dest="action", metavar="ACTION")
-    exp_sub.required = True
+    exp_sub = arguments.command_group(sub, "experiments", "the self-play sweep (planners x aircraft counts)")
     run = exp_sub.add_parser("run", help="run the sweep as roslaunch jobs, --workers at a time")
     run.add_argument("--out", required=True, help="sweep folder: <planner>_<agents>/chunk_<first>/ per job")
     run.add_argument("--planners", nargs="+", default=["sorts", "baseline"])

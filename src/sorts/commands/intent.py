@@ -63,9 +63,7 @@ def _cmd_intent_bench(args):
 
 def add_commands(sub):
     """`sorts intent train | eval | bench`."""
-    intent = sub.add_parser("intent", help="the social module: the intent model p_theta")
-    intent_sub = intent.add_subparsers(dest="action", metavar="ACTION")
-    intent_sub.required = True
+    intent_sub = arguments.command_group(sub, "intent", "the social module: the intent model p_theta")
     tr = intent_sub.add_parser("train", help="train the intent model (seeded, resumable, early stopping)")
     tr.add_argument("--config", help="training config (default: config/intent_model.yaml)")
     tr.add_argument("--data", help="generated data folder (default: the config's data.folder)")

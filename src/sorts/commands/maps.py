@@ -82,9 +82,7 @@ def _cmd_costmap_show(args):
 
 def add_commands(sub):
     """`sorts refpaths ...` and `sorts costmap ...`."""
-    ref = sub.add_parser("refpaths", help="reference paths (tau_R) from traffic data")
-    ref_sub = ref.add_subparsers(dest="action", metavar="ACTION")
-    ref_sub.required = True
+    ref_sub = arguments.command_group(sub, "refpaths", "reference paths (tau_R) from traffic data")
     build = ref_sub.add_parser("build", help="build the reference-path CSV from a TrajAir folder")
     build.add_argument("--tracks", required=True, help="folder of TrajAir scene files (*.txt)")
     build.add_argument("--out", required=True, type=arguments.output_file, help="reference-path CSV to write")
@@ -98,9 +96,7 @@ def add_commands(sub):
     show.add_argument("--config", help="airport YAML")
     show.set_defaults(func=_cmd_refpaths_show)
 
-    cmap = sub.add_parser("costmap", help="the traffic cost map v(s) from traffic data")
-    cmap_sub = cmap.add_subparsers(dest="action", metavar="ACTION")
-    cmap_sub.required = True
+    cmap_sub = arguments.command_group(sub, "costmap", "the traffic cost map v(s) from traffic data")
     build = cmap_sub.add_parser("build", help="build the binary cost map from a TrajAir folder")
     build.add_argument("--tracks", required=True, help="folder of TrajAir scene files (*.txt)")
     build.add_argument("--out", required=True, type=arguments.output_file, help="cost-map file to write")

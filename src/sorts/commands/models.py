@@ -75,9 +75,7 @@ def _cmd_screenshot(args):
 
 def add_commands(sub):
     """`sorts primitives ...`, `sorts airport plot`, `sorts sim bench`, `sorts screenshot`."""
-    prim = sub.add_parser("primitives", help="the motion-primitive library")
-    prim_sub = prim.add_subparsers(dest="action", metavar="ACTION")
-    prim_sub.required = True
+    prim_sub = arguments.command_group(sub, "primitives", "the motion-primitive library")
     export = prim_sub.add_parser("export", help="write the library in the published text format")
     export.add_argument("file", type=arguments.output_file, help="library file (four lines per primitive)")
     export.add_argument("--index", type=arguments.output_file, help="also write the index file (one line per primitive)")
@@ -90,17 +88,13 @@ def add_commands(sub):
     compare.add_argument("--json", action="store_true", help="print one JSON object")
     compare.set_defaults(func=_cmd_primitives_compare)
 
-    apt = sub.add_parser("airport", help="the airport model")
-    apt_sub = apt.add_subparsers(dest="action", metavar="ACTION")
-    apt_sub.required = True
+    apt_sub = arguments.command_group(sub, "airport", "the airport model")
     plot = apt_sub.add_parser("plot", help="draw the airport model as a PNG")
     plot.add_argument("--out", required=True, type=arguments.output_file, help="PNG file to write")
     plot.add_argument("--config", help="airport YAML (default: the package's config/airport.yaml)")
     plot.set_defaults(func=_cmd_airport_plot)
 
-    sim = sub.add_parser("sim", help="the flight simulator")
-    sim_sub = sim.add_subparsers(dest="action", metavar="ACTION")
-    sim_sub.required = True
+    sim_sub = arguments.command_group(sub, "sim", "the flight simulator")
     bench = sim_sub.add_parser("bench", help="how much faster than real time it runs, without a planner")
     bench.add_argument("--aircraft", type=int, nargs="+", default=[2, 4, 16], help="fleet sizes (default 2 4 16)")
     bench.add_argument("--seconds", type=float, default=300.0, help="sim seconds per run (default 300)")
