@@ -290,21 +290,28 @@ def lookup(paths, airport, kind, runway, direction):
     return paths.find(getattr(_core.PathKind, kind), airport.runway_index(runway), airport.entry_index(direction))
 
 
-def downwind_offsets(airport, runway, xyz, min_offset=500.0, max_offset=3000.0, tolerance_deg=20.0):
-    """Signed lateral offsets [m] (positive on the runway's pattern side) of
-    the vertices that fly a downwind: opposite to the landing direction within
+def downwind_mask(airport, runway, xyz, min_offset=500.0, max_offset=3000.0, tolerance_deg=20.0):
+    """Which vertices fly a downwind: opposite to the landing direction within
     ``tolerance_deg``, between ``min_offset`` and ``max_offset`` from the
-    extended centreline and abeam the runway (give or take 1 km: a downwind
-    is flown abeam the runway; manoeuvring farther out is not a downwind)."""
+    extended centreline (either side) and abeam the runway (give or take 1 km:
+    a downwind is flown abeam the runway; manoeuvring farther out is not a
+    downwind). Returns (mask, signed lateral offsets, positive on the runway's
+    pattern side)."""
     rwy = airport.runways[runway]
     d, n = np.asarray(rwy.direction()), np.asarray(rwy.pattern_normal())
     rel = np.asarray(xyz)[:, :2] - np.asarray(rwy.threshold)
     along, lateral = rel @ d, rel @ n
     h = _headings(np.asarray(xyz))
     opposite = np.abs(track_labels.wrap(h - rwy.landing_heading - np.pi)) <= math.radians(tolerance_deg)
-    sel = opposite & (np.abs(lateral) >= min_offset) & (np.abs(lateral) <= max_offset) \
+    mask = opposite & (np.abs(lateral) >= min_offset) & (np.abs(lateral) <= max_offset) \
         & (along >= -1000.0) & (along <= rwy.length + 1000.0)
-    return lateral[sel]
+    return mask, lateral
+
+
+def downwind_offsets(airport, runway, xyz, **kwargs):
+    """Signed lateral offsets [m] of the vertices that fly a downwind (see downwind_mask)."""
+    mask, lateral = downwind_mask(airport, runway, xyz, **kwargs)
+    return lateral[mask]
 
 
 def as_dict(paths, airport):

@@ -43,15 +43,20 @@ def _km(entry):
 
 
 def table(results):
+    """The paper's layout plus how the landings were flown (sorts.pattern_conformance;
+    n/a for folders without tracks)."""
     lines = ["| agents | algorithm | episodes | success % | LS % | timeout % | off-track % | RE km (closest) "
-             "| RE km (index-aligned) | paper success % |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| RE km (index-aligned) | flew downwind % | final km (median) | paper success % |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for m in results:
         paper = PAPER.get((m["planner"], m["agents"]), {}).get("success")
-        lines.append("| %d | %s | %d | %s | %s | %s | %s | %s | %s | %s |" % (
+        approach = m.get("_approach") or {}
+        median = approach.get("final_km_median")
+        lines.append("| %d | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             m["agents"], m["planner"], m["episodes"], _pct(m["success_rate"]), _pct(m["los_rate"]),
             _pct(m["timeout_rate"]), _pct(m["offtrack_rate"]), _km(m.get("reference_error_km")),
-            _km(m.get("reference_error_aligned_km")), "%.1f" % paper if paper is not None else "n/a"))
+            _km(m.get("reference_error_aligned_km")), _pct(approach.get("flew_downwind")),
+            "%.2f" % median if median is not None else "n/a", "%.1f" % paper if paper is not None else "n/a"))
     return "\n".join(lines)
 
 
@@ -94,9 +99,16 @@ def bars(results, png):
 
 
 def write(dirs, out_md):
+    from sorts import airport, pattern_conformance
+
     results = load(dirs)
+    model = airport.load()
+    for m in results:
+        m["_approach"] = pattern_conformance.summarise(model, m["_dir"])
     text = "# Self-play results\n\n" + table(results) + "\n\nLS: loss of separation; RE: reference error of " \
-           "successful aircraft (README, \"Metrics\"). Intervals are 95 % (Wilson for rates, t for means).\n"
+           "successful aircraft; flew downwind: successful aircraft with 20 s or more on a downwind leg; final: " \
+           "how far before the threshold they were established on final for good (README, \"Metrics\"). " \
+           "Intervals are 95 % (Wilson for rates, t for means).\n"
     os.makedirs(os.path.dirname(os.path.abspath(out_md)), exist_ok=True)
     with open(out_md, "w") as f:
         f.write(text)

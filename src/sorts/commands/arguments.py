@@ -1,4 +1,4 @@
-"""argparse types shared by the sub-commands: clear messages on bad values."""
+"""What the sub-commands share: argparse types with clear messages on bad values, and command groups."""
 
 import argparse
 import os
