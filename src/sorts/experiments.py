@@ -168,8 +168,14 @@ def run(job_list, out, seed=1, workers=2, launch_args=(), log=print, command=ros
 def merge(dirs, out):
     """Join chunk folders (any depth below dirs) into out/<planner>_<agents>/."""
     groups = {}
+    target_root = os.path.realpath(out)
     for d in dirs:
         for root, _, files in os.walk(d):
+            # The merged folders may sit inside the sweep folder (DIR/merged):
+            # they are this merge's output, never one of its parts.
+            real = os.path.realpath(root)
+            if real == target_root or real.startswith(target_root + os.sep):
+                continue
             if "episodes.csv" in files and "config.json" in files:
                 with open(os.path.join(root, "config.json")) as f:
                     cfg = json.load(f)

@@ -83,7 +83,10 @@ def bars(results, png):
                 err[1].append(max(0.0, 100 * hi - v))
             ax.bar(xs, ys, width, yerr=err, capsize=3, label=planner)
         if key == "success_rate":
-            paper = [(i, PAPER[("sorts", n)]["success"]) for i, n in enumerate(agents) if ("sorts", n) in PAPER]
+            # Over the SoRTS bar where there is one.
+            shift = (planners.index("sorts") - (len(planners) - 1) / 2) * width if "sorts" in planners else 0.0
+            paper = [(i + shift, PAPER[("sorts", n)]["success"]) for i, n in enumerate(agents)
+                     if ("sorts", n) in PAPER]
             if paper:
                 ax.plot([p[0] for p in paper], [p[1] for p in paper], "k*", ms=10, label="paper (SoRTS)")
         ax.set_xticks(range(len(agents)))

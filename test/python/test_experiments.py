@@ -98,3 +98,17 @@ def test_interrupting_the_runner_interrupts_its_jobs_and_starts_no_more(tmp_path
     assert "stopping" in out
     assert codes["sorts_4/chunk_0000"] is None  # never started
     assert codes["sorts_2/chunk_0000"] != 0 and codes["sorts_3/chunk_0000"] != 0
+
+
+def test_merging_again_into_the_sweep_folder_reads_only_the_chunks(tmp_path):
+    sweep = tmp_path / "sweep"
+    for first in (0, 2):
+        store = results.ResultStore(str(sweep / "sorts_2" / ("chunk_%04d" % first)),
+                                    dict(CONFIG, first_episode=first, episodes=2))
+        for e in (first, first + 1):
+            store.add_episode(rows(e, ["success", "success"]))
+    # As `sorts experiments run` does: DIR/merged, and again after a resume.
+    for _ in range(2):
+        (merged,) = experiments.merge([str(sweep)], str(sweep / "merged"))
+        m = json.loads((sweep / "merged" / "sorts_2" / "metrics.json").read_text())
+        assert m["episodes"] == 4
