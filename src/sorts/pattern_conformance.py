@@ -14,7 +14,8 @@ a mile). These two figures do:
 - **final length**: the distance before the threshold at which the aircraft
   joined the extended centreline for good, i.e. the start of its last
   stretch within the goal region's half-width of the centreline, flying
-  within 30 degrees of the landing heading.
+  within the goal's heading tolerance of the landing heading; at least where
+  it entered the goal region.
 
 Both are computed after the fact from the tracks an experiment wrote
 (`episodes/ep_NNNN_tracks.csv`), so they can be applied to any finished run.
@@ -31,7 +32,6 @@ import numpy as np
 
 from sorts import metrics, reference_paths
 
-HEADING_TOLERANCE_RAD = math.radians(30.0)
 FLEW_DOWNWIND_S = 20.0
 
 
@@ -46,11 +46,12 @@ class Approach:
 
 
 def approach(airport, runway, t, xy):
-    """The Approach of one track: t [s] (n,), xy [m] (n, 2) in the map frame,
-    landing on runway index `runway` of `airport`."""
+    """The Approach of one landed track: t [s] (n,), xy [m] (n, 2) in the map
+    frame, ending where the aircraft entered the goal region of runway index
+    `runway` of `airport`; None for a track of fewer than two samples."""
     t, xy = np.asarray(t, float), np.asarray(xy, float)
     if len(t) < 2:
-        return Approach(0.0, 0.0)
+        return None
     rwy = airport.runways[runway]
     d, n = np.asarray(rwy.direction()), np.asarray(rwy.pattern_normal())
     rel = xy - np.asarray(rwy.threshold)
@@ -59,17 +60,22 @@ def approach(airport, runway, t, xy):
     on_downwind, _ = reference_paths.downwind_mask(airport, runway, xy)
     downwind_s = float(dt[on_downwind[:-1]].sum())  # each step judged where it starts
 
+    # Sample i (i >= 1) is on final when it is within the goal region's width
+    # of the extended centreline, not past the region's far end, and the step
+    # that reached it is within the goal's heading tolerance of the runway.
+    # The last sample is in the goal region (that is what ended the track),
+    # even where its 1 Hz step still shows the end of the turn.
     step = np.diff(xy, axis=0)
     speed = np.linalg.norm(step, axis=1)
-    cos_landing = np.where(speed > 1e-6, (step @ d) / np.maximum(speed, 1e-6), 0.0)
-    cos_tol = math.cos(HEADING_TOLERANCE_RAD)
-    cross_max, along_past = airport.goal.cross_max, -airport.goal.along_min
-    on_final = (np.abs(side[1:]) <= cross_max) & (along[1:] <= along_past) & (cos_landing >= cos_tol)
-    k = len(on_final)
-    while k > 0 and on_final[k - 1]:
+    cos_landing = np.where(speed > 1e-6, (step @ d) / np.maximum(speed, 1e-6), -1.0)
+    on_final = np.zeros(len(t), dtype=bool)
+    on_final[1:] = ((np.abs(side[1:]) <= airport.goal.cross_max) & (along[1:] <= -airport.goal.along_min)
+                    & (cos_landing >= math.cos(airport.goal.heading_tolerance)))
+    on_final[-1] = True
+    k = len(t) - 1
+    while k > 1 and on_final[k - 1]:
         k -= 1
-    final_m = float(max(0.0, -along[k])) if k < len(on_final) else 0.0
-    return Approach(downwind_s, final_m)
+    return Approach(downwind_s, float(max(0.0, -along[k])))
 
 
 def read_tracks(folder):
@@ -104,7 +110,9 @@ def summarise(airport, folder):
             key = (int(row["episode"]), int(row["aircraft"]))
             if row["outcome"] != "success" or key not in tracks or row["runway"] not in runways:
                 continue
-            found.append(approach(airport, runways[row["runway"]], *tracks[key]))
+            a = approach(airport, runways[row["runway"]], *tracks[key])
+            if a is not None:
+                found.append(a)
     if not found:
         return None
     lo, hi = metrics.wilson_interval(sum(a.flew_downwind for a in found), len(found))

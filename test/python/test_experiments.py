@@ -69,10 +69,22 @@ def test_stop_file_lets_running_jobs_finish_and_starts_no_more(tmp_path):
     assert codes[todo[0].name] == 0
     assert [codes[j.name] for j in todo[1:]] == [experiments.NOT_STARTED] * 3
     assert any("STOP" in m for m in messages)
-    # The stop file is gone, so the same sweep run again goes on.
-    assert not (tmp_path / experiments.STOP_FILE).exists()
+    # The stop file stays (every runner sharing the folder must see it): a run
+    # refuses to start until it is removed, then goes on.
+    with pytest.raises(RuntimeError, match="remove it"):
+        experiments.run(todo, str(tmp_path), workers=1, log=messages.append, command=_job_that_writes(2))
+    (tmp_path / experiments.STOP_FILE).unlink()
     codes = experiments.run(todo, str(tmp_path), workers=1, log=messages.append, command=_job_that_writes(2))
     assert set(codes.values()) == {0}
+
+
+def test_a_job_that_cannot_start_fails_instead_of_looking_stopped(tmp_path):
+    todo = experiments.jobs(["sorts"], [2, 3], episodes=1, chunk=1)
+    missing = lambda job, folder, port, seed, args: [str(tmp_path / "no_such_roslaunch")]  # noqa: E731
+    messages = []
+    codes = experiments.run(todo, str(tmp_path), workers=1, log=messages.append, command=missing)
+    assert set(codes.values()) == {127}
+    assert any("could not run" in m for m in messages)
 
 
 def test_interrupting_the_runner_interrupts_its_jobs_and_starts_no_more(tmp_path):
@@ -86,14 +98,23 @@ def test_interrupting_the_runner_interrupts_its_jobs_and_starts_no_more(tmp_path
         "codes = experiments.run(todo, sys.argv[1], workers=2, log=lambda m: print(m, flush=True), command=sleep)\n"
         "print(json.dumps(codes))\n")
     proc = subprocess.Popen([sys.executable, "-c", driver, str(tmp_path)], stdout=subprocess.PIPE, text=True)
-    # Each job's log is opened just before the job starts.
-    logs = [tmp_path / name / "chunk_0000" / "roslaunch.log" for name in ("sorts_2", "sorts_3")]
-    deadline = time.monotonic() + 30.0
-    while not all(p.exists() for p in logs) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    time.sleep(0.5)
-    proc.send_signal(signal.SIGINT)
-    out, _ = proc.communicate(timeout=20)
+    try:
+        # Each job's log is opened just before the job starts.
+        logs = [tmp_path / name / "chunk_0000" / "roslaunch.log" for name in ("sorts_2", "sorts_3")]
+        deadline = time.monotonic() + 30.0
+        while not all(p.exists() for p in logs) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert all(p.exists() for p in logs), "the two jobs did not start"
+        time.sleep(0.5)
+        # Ctrl-C, then an impatient SIGTERM: a second signal must not hang the runner.
+        proc.send_signal(signal.SIGINT)
+        time.sleep(0.05)
+        proc.send_signal(signal.SIGTERM)
+        out, _ = proc.communicate(timeout=20)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
     codes = json.loads(out.strip().splitlines()[-1])
     assert "stopping" in out
     assert codes["sorts_4/chunk_0000"] is None  # never started
@@ -112,3 +133,17 @@ def test_merging_again_into_the_sweep_folder_reads_only_the_chunks(tmp_path):
         (merged,) = experiments.merge([str(sweep)], str(sweep / "merged"))
         m = json.loads((sweep / "merged" / "sorts_2" / "metrics.json").read_text())
         assert m["episodes"] == 4
+
+
+def test_a_duplicated_episode_keeps_the_rows_and_files_of_one_folder(tmp_path):
+    for first, tag in ((0, "first"), (1, "second")):  # both folders hold episode 1
+        store = results.ResultStore(str(tmp_path / "sweep" / "sorts_2" / ("chunk_%04d" % first)),
+                                    dict(CONFIG, first_episode=first, episodes=2))
+        for e in (first, first + 1):
+            store.add_episode(rows(e, ["success", "success"]))
+            with open(store.episode_path(e, "_tracks.csv"), "w") as f:
+                f.write(tag)
+    experiments.merge([str(tmp_path / "sweep")], str(tmp_path / "merged"))
+    episodes = tmp_path / "merged" / "sorts_2" / "episodes"
+    assert (episodes / "ep_0001_tracks.csv").read_text() == "first"
+    assert (episodes / "ep_0002_tracks.csv").read_text() == "second"

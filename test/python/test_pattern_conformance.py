@@ -30,7 +30,8 @@ def test_a_rectangular_pattern_flies_downwind_and_a_long_final(kbtp):
     # The part of the downwind abeam the runway (give or take 1 km) counts.
     assert 0.5 * downwind_m / SPEED <= a.downwind_s <= downwind_m / SPEED + 1
     final_m = np.linalg.norm(np.asarray(legs.final_start) - np.asarray(legs.threshold))
-    assert a.final_m == pytest.approx(final_m, abs=SPEED + 1)
+    # The first 1 Hz step after the base-to-final corner cuts across it.
+    assert final_m - 2 * SPEED - 1 <= a.final_m <= final_m
 
 
 def test_a_cut_onto_a_short_final_is_told_apart(kbtp):
@@ -47,6 +48,21 @@ def test_a_cut_onto_a_short_final_is_told_apart(kbtp):
     # A straight-in from 6 km out is no downwind, but a long final.
     b = pc.approach(kbtp, r, *fly([thr - 6000.0 * d, thr]))
     assert not b.flew_downwind and b.final_m == pytest.approx(6000.0, abs=SPEED + 1)
+
+
+def test_a_track_that_ends_as_it_enters_the_goal_keeps_its_final(kbtp):
+    # Aligned from 3 km out; the last 1 Hz step, into the goal region, still
+    # shows the end of a correction 35 degrees off the runway heading.
+    r = kbtp.runway_index("26")
+    rwy = kbtp.runways[r]
+    d, n = np.asarray(rwy.direction()), np.asarray(rwy.pattern_normal())
+    thr = np.asarray(rwy.threshold)
+    t, xy = fly([thr - 3000.0 * d, thr - 1300.0 * d])
+    last = xy[-1] + SPEED * (np.cos(np.radians(35)) * d + np.sin(np.radians(35)) * n)
+    t, xy = np.r_[t, t[-1] + 1.0], np.vstack([xy, last])
+    a = pc.approach(kbtp, r, t, xy)
+    assert a.final_m == pytest.approx(3000.0, abs=SPEED + 1)
+    assert pc.approach(kbtp, r, t[:1], xy[:1]) is None  # one sample: no approach to judge
 
 
 def test_summarise_reads_an_experiment_folder(tmp_path, kbtp):
