@@ -3,7 +3,8 @@
 finishes its episodes and writes results whose outcomes are as expected.
 ~out: the run's folder; ~episodes; ~expect: "landed" (every aircraft lands
 and separation is kept) or "decided" (every aircraft has an outcome);
-~timeout: wall seconds to wait."""
+~min_closest_m: with "decided", no aircraft came closer than this to another
+(0: not checked); ~timeout: wall seconds to wait."""
 import csv
 import json
 import os
@@ -20,6 +21,7 @@ class SelfPlay(unittest.TestCase):
         out = rospy.get_param("~out")
         episodes = int(rospy.get_param("~episodes", 1))
         expect = rospy.get_param("~expect", "decided")
+        min_closest = float(rospy.get_param("~min_closest_m", 0.0))
         agents = int(rospy.get_param("~agents"))
         deadline = time.monotonic() + float(rospy.get_param("~timeout", 600.0))
         metrics_path = os.path.join(out, "metrics.json")
@@ -39,6 +41,8 @@ class SelfPlay(unittest.TestCase):
             if expect == "landed":
                 self.assertEqual(r["outcome"], "success", r)
                 self.assertTrue(r["closest_approach_m"] == "" or float(r["closest_approach_m"]) >= 500.0, r)
+            elif min_closest > 0.0:
+                self.assertTrue(r["closest_approach_m"] == "" or float(r["closest_approach_m"]) >= min_closest, r)
         for e in range(episodes):
             for suffix in ("_tracks.csv", ".lcm", ".png"):
                 self.assertTrue(os.path.isfile(os.path.join(out, "episodes", "ep_%04d%s" % (e, suffix))))
