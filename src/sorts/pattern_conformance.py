@@ -21,16 +21,14 @@ Both are computed after the fact from the tracks an experiment wrote
 (`episodes/ep_NNNN_tracks.csv`), so they can be applied to any finished run.
 """
 
-import collections
 import csv
 import dataclasses
-import glob
 import math
 import os
 
 import numpy as np
 
-from sorts import metrics, reference_paths
+from sorts import metrics, reference_paths, results
 
 FLEW_DOWNWIND_S = 20.0
 
@@ -53,11 +51,10 @@ def approach(airport, runway, t, xy):
     if len(t) < 2:
         return None
     rwy = airport.runways[runway]
-    d, n = np.asarray(rwy.direction()), np.asarray(rwy.pattern_normal())
-    rel = xy - np.asarray(rwy.threshold)
-    along, side = rel @ d, rel @ n  # along: past the threshold in the landing direction
+    d = np.asarray(rwy.direction())
+    along = (xy - np.asarray(rwy.threshold)) @ d  # past the threshold in the landing direction
     dt = np.diff(t)
-    on_downwind, _ = reference_paths.downwind_mask(airport, runway, xy)
+    on_downwind, side = reference_paths.downwind_mask(airport, runway, xy)
     downwind_s = float(dt[on_downwind[:-1]].sum())  # each step judged where it starts
 
     # Sample i (i >= 1) is on final when it is within the goal region's width
@@ -78,21 +75,6 @@ def approach(airport, runway, t, xy):
     return Approach(downwind_s, float(max(0.0, -along[k])))
 
 
-def read_tracks(folder):
-    """{(episode, aircraft): (t, xy)} from an experiment folder's episodes/*_tracks.csv."""
-    samples = collections.defaultdict(list)
-    for path in sorted(glob.glob(os.path.join(folder, "episodes", "ep_*_tracks.csv"))):
-        with open(path, newline="") as f:
-            for row in csv.DictReader(f):
-                samples[(int(row["episode"]), int(row["aircraft"]))].append(
-                    (float(row["t_s"]), float(row["x_m"]), float(row["y_m"])))
-    out = {}
-    for key, rows in samples.items():
-        a = np.array(sorted(rows))
-        out[key] = (a[:, 0], a[:, 1:3])
-    return out
-
-
 def summarise(airport, folder):
     """Downwind and final figures of the folder's successful aircraft, or None
     when it holds no tracks: {"landed", "flew_downwind": {value, ci95},
@@ -100,7 +82,7 @@ def summarise(airport, folder):
     rows_path = os.path.join(folder, "episodes.csv")
     if not os.path.isfile(rows_path):
         return None
-    tracks = read_tracks(folder)
+    tracks = results.read_tracks_csv(folder)
     if not tracks:
         return None
     runways = {r.name: i for i, r in enumerate(airport.runways)}

@@ -5,9 +5,13 @@ episodes/ folder (tracks CSV, LCM log, PNG per episode) and metrics.json
 stopped: finished episodes are kept and skipped, an unfinished one is run
 again from its start."""
 
+import collections
 import csv
+import glob
 import json
 import os
+
+import numpy as np
 
 from sorts import metrics
 
@@ -103,3 +107,20 @@ def write_tracks_csv(path, episode, tracks, roles):
         for ident in sorted(tracks):
             for t, x, y, z in tracks[ident]:
                 w.writerow([episode, ident, roles.get(ident, ""), "%.2f" % t, "%.2f" % x, "%.2f" % y, "%.2f" % z])
+
+
+def read_tracks_csv(folder):
+    """{(episode, aircraft): (t [s] (n,), xy [m] (n, 2))}, in time order, from
+    the episodes/ep_NNNN_tracks.csv files of an experiment folder
+    (write_tracks_csv's format)."""
+    samples = collections.defaultdict(list)
+    for path in sorted(glob.glob(os.path.join(folder, "episodes", "ep_*_tracks.csv"))):
+        with open(path, newline="") as f:
+            for row in csv.DictReader(f):
+                samples[(int(row["episode"]), int(row["aircraft"]))].append(
+                    (float(row["t_s"]), float(row["x_m"]), float(row["y_m"])))
+    out = {}
+    for key, rows in samples.items():
+        a = np.array(sorted(rows))
+        out[key] = (a[:, 0], a[:, 1:3])
+    return out
