@@ -62,56 +62,100 @@ catkin_package(
   CATKIN_DEPENDS message_runtime roscpp rospy roslib std_msgs geometry_msgs visualization_msgs dynamic_reconfigure
   DEPENDS EIGEN3)
 
-# ---- The planner core: plain C++17, no ROS types --------------------------------
+# ---- The planner core (src/core/): plain C++17, no ROS types -------------------
+# Public headers in include/sorts/; private ones beside their sources.
 add_library(sorts_core STATIC
-  src/primitive_library.cpp
-  src/airport.cpp
-  src/config_yaml.cpp
-  src/yaml_document.cpp
-  src/reference_path.cpp
-  src/cost_map.cpp
-  src/situation.cpp
-  src/trajectory.cpp
-  src/tcpa.cpp
-  src/separation.cpp
-  src/search_tree.cpp
-  src/mcts_planner.cpp
-  src/baseline_planner.cpp
-  src/planner_config_yaml.cpp
-  src/models.cpp)
+  src/core/primitive_library.cpp
+  src/core/airport.cpp
+  src/core/config_yaml.cpp
+  src/core/yaml_document.cpp
+  src/core/reference_path.cpp
+  src/core/cost_map.cpp
+  src/core/situation.cpp
+  src/core/trajectory.cpp
+  src/core/tcpa.cpp
+  src/core/separation.cpp
+  src/core/search_tree.cpp
+  src/core/mcts_planner.cpp
+  src/core/baseline_planner.cpp
+  src/core/planner_config_yaml.cpp
+  src/core/models.cpp)
 target_include_directories(sorts_core PUBLIC include ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(sorts_core PUBLIC yaml-cpp ZLIB::ZLIB fcl)
 set_target_properties(sorts_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The core stays ROS-free, checked at every build: Debian installs ROS headers
+# in /usr/include, so only a look at what each core file includes can tell.
+# Forbidden: this package's generated messages and the include folder of every
+# ROS 1 (catkin) package under the prefixes catkin searches, and include/ros
+# (roscpp's and roscpp_core's headers, the one folder not named after its package).
+set(SORTS_ROS_INCLUDE_DIRS ${CATKIN_DEVEL_PREFIX}/include)
+foreach(dir ${catkin_INCLUDE_DIRS})
+  if(NOT dir IN_LIST CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES)
+    list(APPEND SORTS_ROS_INCLUDE_DIRS ${dir})
+  endif()
+endforeach()
+foreach(prefix ${CMAKE_PREFIX_PATH} /usr)
+  if(IS_DIRECTORY ${prefix}/include/ros)
+    list(APPEND SORTS_ROS_INCLUDE_DIRS ${prefix}/include/ros)
+  endif()
+  file(GLOB manifests ${prefix}/share/*/package.xml)
+  foreach(manifest ${manifests})
+    get_filename_component(pkg_dir ${manifest} DIRECTORY)
+    get_filename_component(pkg ${pkg_dir} NAME)
+    file(READ ${manifest} text)
+    if(NOT pkg STREQUAL PROJECT_NAME AND IS_DIRECTORY ${prefix}/include/${pkg}
+       AND text MATCHES "<buildtool_depend[^>]*>[ \t\n]*catkin[ \t\n]*<")
+      list(APPEND SORTS_ROS_INCLUDE_DIRS ${prefix}/include/${pkg})
+    endif()
+  endforeach()
+endforeach()
+list(REMOVE_DUPLICATES SORTS_ROS_INCLUDE_DIRS)
+file(GLOB SORTS_CORE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp
+  ${PROJECT_SOURCE_DIR}/src/core/*.h ${PROJECT_SOURCE_DIR}/include/sorts/*.h)
+# The check's arguments in a file, so that a test can run the same check on a
+# file that does include ROS and see it fail (test/python/test_layout.py).
+set(SORTS_ROS_FREE_ARGS ${CMAKE_BINARY_DIR}/check_ros_free_args.cmake)
+file(WRITE ${SORTS_ROS_FREE_ARGS}
+  "set(CXX \"${CMAKE_CXX_COMPILER}\")\n"
+  "set(INCLUDES \"${PROJECT_SOURCE_DIR}/include;${EIGEN3_INCLUDE_DIRS}\")\n"
+  "set(FORBIDDEN \"${SORTS_ROS_INCLUDE_DIRS}\")\n"
+  "set(CORE_FILES \"${SORTS_CORE_FILES}\")\n")
+add_custom_target(sorts_core_ros_free ALL
+  COMMAND ${CMAKE_COMMAND} -DARGS_FILE=${SORTS_ROS_FREE_ARGS} -P ${PROJECT_SOURCE_DIR}/cmake/check_ros_free.cmake
+  DEPENDS ${SORTS_CORE_FILES}
+  COMMENT "check: the planner core (src/core/, include/sorts/) includes no ROS header")
+add_dependencies(sorts_core sorts_core_ros_free)
+
 # Fixture-grade analytic evaluators (intent, value, polyline reference) for the
 # planner's tests and benchmark; not installed, not the project's models.
-add_library(sorts_standins STATIC src/standin_models.cpp)
+add_library(sorts_standins STATIC src/standins/standin_models.cpp)
+target_include_directories(sorts_standins PUBLIC src/standins)
 target_link_libraries(sorts_standins PUBLIC sorts_core)
 
-# The planner benchmark: prints one JSON object (simulations/s, latency) for
-# fixed 2-, 3- and 4-aircraft situations with the stand-in evaluators.
+# ---- The ROS adapters (src/node/): thin over the core ----------------------------
+# ROS types live here only: the intent service client and the roscpp planner node.
+add_library(sorts_intent_client STATIC src/node/intent_client.cpp)
+target_include_directories(sorts_intent_client PUBLIC src/node ${catkin_INCLUDE_DIRS})
+target_link_libraries(sorts_intent_client PUBLIC sorts_core ${catkin_LIBRARIES})
+add_dependencies(sorts_intent_client ${PROJECT_NAME}_generate_messages_cpp)
 
-# ---- The roscpp planner node: a thin adapter over the core ---------------------------
-# ROS types stay here (intent service client, node); sorts_core has none.
-add_executable(sorts_planner src/planner_node.cpp src/intent_client.cpp)
-target_include_directories(sorts_planner PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(sorts_planner sorts_core ${catkin_LIBRARIES})
+add_executable(sorts_planner src/node/planner_node.cpp)
+target_link_libraries(sorts_planner sorts_intent_client)
 add_dependencies(sorts_planner ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
-# The planner benchmark: prints one JSON object (simulations/s, latency) for
-# fixed 2-, 3- and 4-aircraft situations with the stand-in evaluators, and
-# with the real evaluators and the intent service (/intent/query) when it
-# can reach or start one.
-add_executable(planner_bench src/planner_bench.cpp src/intent_client.cpp)
-target_include_directories(planner_bench PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(planner_bench sorts_standins sorts_core ${catkin_LIBRARIES})
+# ---- The planner benchmark (src/bench/) --------------------------------------------
+# Prints one JSON object (simulations/s, latency) for fixed 2-, 3- and
+# 4-aircraft situations with the stand-in evaluators, and with the real
+# evaluators and the intent service (/intent/query) when it can reach or start one.
+add_executable(planner_bench src/bench/planner_bench.cpp)
+target_link_libraries(planner_bench sorts_standins sorts_intent_client)
 target_compile_definitions(planner_bench PRIVATE SORTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(planner_bench ${PROJECT_NAME}_generate_messages_cpp)
 
-# ---- sorts._core: the core seen from Python --------------------------------------
+# ---- sorts._core (src/python/): the core seen from Python -------------------------
 # Built into the devel space's Python package (for tests from the build tree)
 # and installed next to the rest of the `sorts` Python package.
-pybind11_add_module(_core src/python_bindings.cpp src/python_bindings_maps.cpp)
+pybind11_add_module(_core src/python/bindings.cpp src/python/bindings_maps.cpp)
 target_link_libraries(_core PRIVATE sorts_core)
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
@@ -123,8 +167,7 @@ install(TARGETS sorts_core
 install(TARGETS planner_bench sorts_planner RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS _core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 # The stand-in evaluators are for tests and the benchmark only: not installed.
-install(DIRECTORY include/sorts/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
-  PATTERN "standin_models.h" EXCLUDE)
+install(DIRECTORY include/sorts/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # Nodes keep `#!/usr/bin/env python3` so they run on the interpreter first on
 # PATH: the project's venv (Debian's python3 plus torch), see the Makefile.

@@ -2,4 +2,7 @@
 from setuptools import setup
 from catkin_pkg.python_setup import generate_distutils_setup
 
-setup(**generate_distutils_setup(packages=["sorts", "sorts.commands", "sorts.intent"], package_dir={"": "src"}))
+PACKAGES = ["sorts", "sorts.commands", "sorts.experiments", "sorts.intent", "sorts.maps", "sorts.sim",
+            "sorts.traffic", "sorts.viz"]
+
+setup(**generate_distutils_setup(packages=PACKAGES, package_dir={"": "src"}))

@@ -10,7 +10,7 @@
 #include "planner_fixtures.h"
 #include "sorts/baseline_planner.h"
 #include "sorts/mcts_planner.h"
-#include "sorts/standin_models.h"
+#include "standin_models.h"
 
 namespace u = sorts::units;
 

@@ -12,7 +12,7 @@
 
 #include "planner_fixtures.h"
 #include "sorts/mcts_planner.h"
-#include "sorts/standin_models.h"
+#include "standin_models.h"
 #include "sorts/trajectory.h"
 
 namespace u = sorts::units;

@@ -3,7 +3,7 @@ import os
 
 import pytest
 
-from sorts import airport, primitives
+from sorts.maps import airport, primitives
 from sorts.paths import reference_dir
 
 # Test the checkout this file belongs to (its config/ and the ../shared beside it),

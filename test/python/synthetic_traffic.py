@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from sorts import trajair
+from sorts.traffic import trajair
 
 SPEED_MPS = 45.0
 

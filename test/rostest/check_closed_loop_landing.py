@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest node: closed loop. One autonomous aircraft starts on the 10 km ring
 and flies the planner's primitives in the lockstep simulator until it is in
-the landing goal region of its runway, aligned (sorts.airport in_goal, the
+the landing goal region of its runway, aligned (sorts.maps.airport in_goal, the
 same test the planner's terminal uses). Prints the track it flew."""
 import threading
 import time
@@ -10,7 +10,7 @@ import unittest
 import rospy
 import rostest
 
-from sorts import airport as airport_model
+from sorts.maps import airport as airport_model
 from sorts.msg import PlannerDecision, Traffic
 
 AIRCRAFT = 5

@@ -11,7 +11,7 @@ import rosnode
 import rospy
 import rostest
 
-from sorts import event_log
+from sorts.viz import event_log
 from geometry_msgs.msg import Point
 
 from sorts.msg import AircraftCommand, Traffic

@@ -11,7 +11,7 @@ import rospy
 import rostest
 from visualization_msgs.msg import MarkerArray
 
-from sorts import screenshot
+from sorts.viz import screenshot
 from sorts.msg import Traffic
 
 OUT = os.path.join(os.environ.get("ROS_HOME", os.path.expanduser("~/.ros")), "sorts_screenshot_test.png")

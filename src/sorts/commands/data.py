@@ -10,13 +10,13 @@ from sorts.commands import arguments
 def _cmd_data_generate(args):
     import time
 
-    from sorts import traffic_dataset
-    from sorts.traffic_generator import GeneratorConfig
+    from sorts.traffic import dataset
+    from sorts.traffic.generator import GeneratorConfig
 
     config = GeneratorConfig(aircraft_per_scene=args.aircraft_per_scene, close_fraction=args.close_fraction,
                              arrival_fraction=args.arrival_fraction, go_around_fraction=args.go_around_fraction)
     start = time.time()
-    manifest = traffic_dataset.generate_dataset(args.out, args.scenes, args.seed, config, workers=args.workers,
+    manifest = dataset.generate_dataset(args.out, args.scenes, args.seed, config, workers=args.workers,
                                                 progress=not args.quiet, overwrite=args.overwrite)
     c = manifest["counts"]
     minutes = max(time.time() - start, 1e-6) / 60.0
@@ -24,12 +24,12 @@ def _cmd_data_generate(args):
           " (%.0f tracks/min); manifest %s" % (
               c["scenes"], ", ".join("%s %d" % kv for kv in c["by_split"].items()), c["tracks"], c["arrivals"],
               c["departures"], ", ".join("%s: %d" % kv for kv in sorted(c["by_runway"].items())), args.out,
-              minutes * 60.0, c["tracks"] / minutes, os.path.join(args.out, traffic_dataset.MANIFEST)))
+              minutes * 60.0, c["tracks"] / minutes, os.path.join(args.out, dataset.MANIFEST)))
     return 0
 
 
 def _cmd_data_compare_real(args):
-    from sorts import traffic_compare
+    from sorts.traffic import compare
     from sorts.paths import reference_dir
 
     real = args.real or (reference_dir() and os.path.join(reference_dir(), "trajair_paths"))
@@ -37,13 +37,15 @@ def _cmd_data_compare_real(args):
         print("sorts: no real tracks found (give --real DIR holding arrival_from_<DIR>_to_<RWY>.csv)",
               file=sys.stderr)
         return 2
-    result = traffic_compare.compare(args.generated, real)
-    print(json.dumps(result) if args.json else traffic_compare.format_table(result))
+    result = compare.compare(args.generated, real)
+    print(json.dumps(result) if args.json else compare.format_table(result))
     return 0
 
 
 def _cmd_data_plot(args):
-    from sorts import airport, plots, trajair
+    from sorts.maps import airport
+    from sorts.viz import plots
+    from sorts.traffic import trajair
 
     scene = trajair.read_scene(args.scene)
     plots.plot_scene(airport.load(), scene, args.out)

@@ -9,17 +9,17 @@ from sorts.commands.models import reference_files
 
 
 def _cmd_experiments_run(args):
-    from sorts import experiments
+    from sorts.experiments import sweep
 
-    todo = experiments.jobs(args.planners, args.agents, args.episodes, args.chunk)
+    todo = sweep.jobs(args.planners, args.agents, args.episodes, args.chunk)
     if args.shard:
-        todo = experiments.shard(todo, *experiments.parse_shard(args.shard))
+        todo = sweep.shard(todo, *sweep.parse_shard(args.shard))
     print("%d jobs (%s) on %d workers -> %s" % (len(todo), ", ".join(j.name for j in todo), args.workers, args.out))
-    codes = experiments.run(todo, args.out, seed=args.seed, workers=args.workers, launch_args=args.launch_arg)
-    failed = [name for name, code in codes.items() if code not in (0, experiments.NOT_STARTED)]
-    left = [name for name, code in codes.items() if code is experiments.NOT_STARTED]
+    codes = sweep.run(todo, args.out, seed=args.seed, workers=args.workers, launch_args=args.launch_arg)
+    failed = [name for name, code in codes.items() if code not in (0, sweep.NOT_STARTED)]
+    left = [name for name, code in codes.items() if code is sweep.NOT_STARTED]
     if not args.shard:
-        merged = experiments.merge([args.out], os.path.join(args.out, "merged"))
+        merged = sweep.merge([args.out], os.path.join(args.out, "merged"))
         print("merged into %s" % ", ".join(merged))
     if left:
         print("sorts: stopped with %d jobs not started; run the same command again to continue" % len(left),
@@ -30,15 +30,15 @@ def _cmd_experiments_run(args):
 
 
 def _cmd_experiments_merge(args):
-    from sorts import experiments
+    from sorts.experiments import sweep
 
-    for folder in experiments.merge(args.dirs, args.out):
+    for folder in sweep.merge(args.dirs, args.out):
         print("merged", folder)
     return 0
 
 
 def _cmd_report(args):
-    from sorts import report
+    from sorts.experiments import report
 
     text, png = report.write(args.dirs, args.out)
     print(text)
@@ -47,7 +47,8 @@ def _cmd_report(args):
 
 
 def _cmd_replay(args):
-    from sorts import airport, event_log, replay
+    from sorts.maps import airport
+    from sorts.viz import event_log, replay
 
     log = event_log.read(args.log)
     print("%s: %s" % (args.log, replay.summary(log)))
@@ -65,7 +66,9 @@ def _cmd_demo(args):
     self-play experiment (2 aircraft, a few episodes of SoRTS and of the
     baseline, headless, lockstep), its table and plots; plus the primitive
     library checked against the published one and the airport model drawn."""
-    from sorts import airport, experiments, plots, primitives, report
+    from sorts.maps import airport, primitives
+    from sorts.experiments import sweep, report
+    from sorts.viz import plots
 
     os.makedirs(args.out, exist_ok=True)
     library = primitives.load_library()
@@ -76,19 +79,19 @@ def _cmd_demo(args):
               % (library.size, result["max_difference_m"]))
     plots.plot_airport(airport.load(), library, os.path.join(args.out, "airport.png"))
 
-    sweep = os.path.join(args.out, "self_play")
-    todo = experiments.jobs(["sorts", "baseline"], [2], args.episodes, args.episodes)
+    sweep_dir = os.path.join(args.out, "self_play")
+    todo = sweep.jobs(["sorts", "baseline"], [2], args.episodes, args.episodes)
     print("[demo] self-play: %d episodes with 2 aircraft for each of sorts and baseline (logs: %s/*/chunk_*/roslaunch.log)"
-          % (args.episodes, sweep), flush=True)
-    codes = experiments.run(todo, sweep, seed=args.seed, workers=2)
-    merged = experiments.merge([sweep], os.path.join(sweep, "merged"))
+          % (args.episodes, sweep_dir), flush=True)
+    codes = sweep.run(todo, sweep_dir, seed=args.seed, workers=2)
+    merged = sweep.merge([sweep_dir], os.path.join(sweep_dir, "merged"))
     if not merged:
         print("sorts: the self-play runs wrote no results (see the roslaunch.log files)", file=sys.stderr)
         return 1
     text, png = report.write(merged, os.path.join(args.out, "report.md"))
     print(text)
     print("[demo] table %s, bar chart %s, episode plots %s/merged/*/episodes/ep_*.png"
-          % (os.path.join(args.out, "report.md"), png, sweep))
+          % (os.path.join(args.out, "report.md"), png, sweep_dir))
     return 0 if all(code == 0 for code in codes.values()) else 1
 
 

@@ -26,7 +26,7 @@ def _cmd_intent_eval(args):
 
     import torch
 
-    from sorts import airport
+    from sorts.maps import airport
     from sorts.intent import evaluate, predictors, windows
 
     torch.set_num_threads(max(1, args.threads))

@@ -13,7 +13,8 @@ def _print_groups(groups):
 
 
 def _cmd_refpaths_build(args):
-    from sorts import airport, reference_paths, trajair
+    from sorts.maps import airport, reference_paths
+    from sorts.traffic import trajair
 
     model = airport.load(args.config)
     report = trajair.ReadReport()
@@ -36,14 +37,14 @@ def _cmd_refpaths_build(args):
 
 
 def _plot_refpaths(model, paths, png):
-    from sorts import reference_paths
+    from sorts.viz import plots
 
-    reference_paths.plot(model, paths, png)
+    plots.plot_reference_paths(model, paths, png)
     print("wrote", png)
 
 
 def _cmd_refpaths_show(args):
-    from sorts import airport, reference_paths
+    from sorts.maps import airport, reference_paths
 
     model = airport.load(args.config)
     loaded = reference_paths.load(args.paths, model)
@@ -52,18 +53,19 @@ def _cmd_refpaths_show(args):
 
 
 def _cmd_costmap_build(args):
-    from sorts import airport, costmap, trajair
+    from sorts.maps import airport, cost_map
+    from sorts.traffic import trajair
 
     model = airport.load(args.config)
     report = trajair.ReadReport()
     kwargs = dict(cell_size=args.cell_size, half_extent=args.half_extent)
     if args.band_edges:
         kwargs["band_edges_agl"] = [float(v) for v in args.band_edges.split(",")]
-    cm, builder = costmap.build_from_folder(model, args.tracks, report=report, clip_percentile=args.clip_percentile,
+    cm, builder = cost_map.build_from_folder(model, args.tracks, report=report, clip_percentile=args.clip_percentile,
                                             **kwargs)
     print("read", report.summary())
-    costmap.write(cm, args.out)
-    costmap.load(args.out)  # what we wrote must load in C++
+    cost_map.write(cm, args.out)
+    cost_map.load(args.out)  # what we wrote must load in C++
     n_wind, n_heading, n_alt, ny, nx = cm.values.shape
     print("counted %d samples; %d x %d cells of %.0f m, %d altitude bands, %d heading sectors, %d wind signs; "
           "clipped at %.0f visits; %d non-empty cells -> %s (%.1f MB)"
@@ -73,9 +75,10 @@ def _cmd_costmap_build(args):
 
 
 def _cmd_costmap_show(args):
-    from sorts import airport, costmap
+    from sorts.maps import airport, cost_map
+    from sorts.viz import plots
 
-    written = costmap.show(costmap.read(args.map), args.out, airport.load(args.config))
+    written = plots.plot_cost_map(cost_map.read(args.map), args.out, airport.load(args.config))
     print("wrote %d PNGs to %s" % (len(written), args.out))
     return 0
 

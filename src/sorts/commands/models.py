@@ -8,7 +8,7 @@ from sorts.commands import arguments
 
 
 def _cmd_primitives_export(args):
-    from sorts import primitives
+    from sorts.maps import primitives
 
     library = primitives.load_library(args.config)
     primitives.write_library_text(library, args.file, args.index)
@@ -29,7 +29,7 @@ def reference_files(reference):
 
 
 def _cmd_primitives_compare(args):
-    from sorts import primitives
+    from sorts.maps import primitives
 
     files = reference_files(args.reference)
     if files is None:
@@ -45,7 +45,8 @@ def _cmd_primitives_compare(args):
 
 
 def _cmd_airport_plot(args):
-    from sorts import airport, plots, primitives
+    from sorts.maps import airport, primitives
+    from sorts.viz import plots
 
     plots.plot_airport(airport.load(args.config), primitives.load_library(), args.out)
     print("wrote", args.out)
@@ -53,9 +54,9 @@ def _cmd_airport_plot(args):
 
 
 def _cmd_sim_bench(args):
-    from sorts import sim_bench
+    from sorts.sim import bench
 
-    result = sim_bench.bench(tuple(args.aircraft), args.seconds)
+    result = bench.bench(tuple(args.aircraft), args.seconds)
     if args.json:
         print(json.dumps(result))
     else:
@@ -66,7 +67,7 @@ def _cmd_sim_bench(args):
 
 
 def _cmd_screenshot(args):
-    from sorts import screenshot
+    from sorts.viz import screenshot
 
     screenshot.capture(args.out, config=args.config, settle=args.settle)
     print("wrote", args.out)

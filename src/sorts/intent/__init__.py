@@ -12,4 +12,7 @@
 * ``action_probs`` predicted futures -> a distribution over the 252 primitives
 * ``service``    the /intent/query request handling (rospy kept at the edge)
 * ``bench``      calls per second through the real ROS service
+
+Imports: ``sorts.maps``, ``sorts.traffic``, the package face, and the generated
+ROS interfaces in the service node and its bench; never ``sorts.sim``.
 """

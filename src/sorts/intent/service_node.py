@@ -24,7 +24,7 @@ def main():
     threads = int(rospy.get_param("~threads", 2))
     torch.set_num_threads(max(1, threads))
 
-    from sorts import primitives
+    from sorts.maps import primitives
     from sorts.intent import action_probs, predictors, service
     from sorts.srv import IntentQuery, IntentQueryResponse
 

@@ -23,7 +23,7 @@ import time
 import numpy as np
 import torch
 
-from sorts import airport as airport_model
+from sorts.maps import airport as airport_model
 from sorts.intent import evaluate as ev
 from sorts.intent import features as F
 from sorts.intent import windows as W

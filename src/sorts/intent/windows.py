@@ -15,7 +15,7 @@ import os
 
 import numpy as np
 
-from sorts import trajair
+from sorts.traffic import trajair
 from sorts.intent import goals as goal_codes
 
 MAX_GAP_S = 12.0          # longer gaps than any the generator makes: such a track is split there
@@ -128,7 +128,7 @@ def cut_windows(grid_tracks, history, horizon, k, stride, min_history=4, offset=
 def scene_goals(airport, scene, manifest_aircraft=None):
     """Goal code per aircraft id: from the manifest's labels when given (the
     generator's truth), else from the track's geometry (``track_labels``)."""
-    from sorts import track_labels
+    from sorts.traffic import track_labels
 
     out = {}
     by_id = {a["id"]: a for a in (manifest_aircraft or [])}
@@ -192,7 +192,7 @@ def csv_windows(airport, folder, history, horizon, k, stride):
     goal from the file name, else from track_labels). Returns (windows, files)."""
     import glob
 
-    from sorts import track_labels
+    from sorts.traffic import track_labels
 
     files = sorted(glob.glob(os.path.join(folder, "*.csv")))
     if not files:

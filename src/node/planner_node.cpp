@@ -1,0 +1,500 @@
+// sorts_planner: the roscpp adapter over the planner core for ONE autonomous
+// aircraft (run one per aircraft, each in its own namespace with
+// ~aircraft_id). It keeps 1 Hz tracks of every aircraft from /traffic, plans
+// on pictures with decision=true (SoRTS or the baseline), answers with an
+// AircraftCommand (MODE_PRIMITIVE, decision_stamp = the picture's stamp) on
+// /aircraft_command and publishes telemetry on /planner_decision. See README,
+// "Planner node", for topics, parameters and the fallback behaviour.
+#include <cmath>
+#include <deque>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <dynamic_reconfigure/server.h>
+#include <ros/package.h>
+#include <ros/ros.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "sorts/AircraftCommand.h"
+#include "sorts/PlannerNodeConfig.h"
+#include "sorts/PlannerDecision.h"
+#include "sorts/Traffic.h"
+#include "sorts/baseline_planner.h"
+#include "sorts/config_yaml.h"
+#include "sorts/cost_map.h"
+#include "intent_client.h"
+#include "sorts/mcts_planner.h"
+#include "sorts/models.h"
+#include "sorts/planner_config_yaml.h"
+#include "sorts/reference_path.h"
+
+namespace {
+
+// A rosparam tree as YAML text, so the core's strict loaders (one reader for
+// the files and the rosparams) check it: unknown keys and wrong types fail
+// with the key's name.
+void emit_yaml(const XmlRpc::XmlRpcValue& cv, std::ostringstream& out) {
+  // Flow style throughout ({k: v}, [a, b]): valid YAML at any nesting depth.
+  XmlRpc::XmlRpcValue& v = const_cast<XmlRpc::XmlRpcValue&>(cv);  // XmlRpc's accessors are not const
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeStruct: {
+      out << "{";
+      bool first = true;
+      for (auto it = v.begin(); it != v.end(); ++it) {
+        out << (first ? "" : ", ") << '"' << it->first << "\": ";
+        emit_yaml(it->second, out);
+        first = false;
+      }
+      out << "}";
+      break;
+    }
+    case XmlRpc::XmlRpcValue::TypeArray:
+      out << "[";
+      for (int i = 0; i < v.size(); ++i) {
+        if (i) out << ", ";
+        emit_yaml(v[i], out);
+      }
+      out << "]";
+      break;
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      out << (static_cast<bool>(v) ? "true" : "false");
+      break;
+    case XmlRpc::XmlRpcValue::TypeInt:
+      out << static_cast<int>(v);
+      break;
+    case XmlRpc::XmlRpcValue::TypeDouble: {
+      std::ostringstream d;
+      d.precision(17);
+      d << static_cast<double>(v);
+      std::string s = d.str();
+      if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // stays a float in YAML
+      out << s;
+      break;
+    }
+    case XmlRpc::XmlRpcValue::TypeString: {
+      out << '"';
+      for (char c : static_cast<std::string>(v)) {
+        if (c == '"' || c == '\\') out << '\\';
+        out << c;
+      }
+      out << '"';
+      break;
+    }
+    default:
+      out << "null";
+  }
+}
+
+std::string param_yaml(const ros::NodeHandle& nh, const std::string& key) {
+  XmlRpc::XmlRpcValue v;
+  if (!nh.getParam(key, v)) return "";
+  std::ostringstream out;
+  emit_yaml(v, out);
+  return out.str();
+}
+
+// A string rosparam; a value of another type (e.g. `runway: 08` read as the
+// integer 8) is reported rather than silently replaced by the default.
+std::string string_param(const ros::NodeHandle& nh, const std::string& key, const std::string& fallback,
+                         std::string* error) {
+  XmlRpc::XmlRpcValue v;
+  if (!nh.getParam(key, v)) return fallback;
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeString) return static_cast<std::string>(v);
+  std::ostringstream out;
+  emit_yaml(v, out);
+  if (error) *error = "~" + key + " must be a string (use type=\"str\" in launch files), not " + out.str();
+  return out.str();
+}
+
+bool finite_state(const sorts::AircraftState& a) {
+  return std::isfinite(a.position.x) && std::isfinite(a.position.y) && std::isfinite(a.position.z) &&
+         std::isfinite(a.heading) && std::isfinite(a.airspeed) && std::isfinite(a.vertical_rate);
+}
+
+class PlannerNode {
+ public:
+  PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
+    if (!pnh_.getParam("aircraft_id", aircraft_id_)) {
+      throw std::runtime_error("~aircraft_id is required (the AircraftState.id this planner flies)");
+    }
+    planner_kind_ = pnh_.param<std::string>("planner", "sorts");
+    if (planner_kind_ != "sorts" && planner_kind_ != "baseline") {
+      throw std::runtime_error("~planner must be 'sorts' or 'baseline', not '" + planner_kind_ + "'");
+    }
+    const std::string share = ros::package::getPath("sorts");
+    const std::string config_dir = share.empty() ? std::string("config") : share + "/config";
+    // The airport: the /airport rosparams (airport.launch) when present, else the file.
+    const std::string airport_yaml = param_yaml(nh_, "/airport");
+    airport_ = airport_yaml.empty()
+                   ? sorts::load_airport(pnh_.param<std::string>("airport_config", config_dir + "/airport.yaml"))
+                   : sorts::airport_from_yaml(airport_yaml, "rosparam /airport");
+    library_ = std::make_unique<sorts::PrimitiveLibrary>(sorts::load_primitive_config(
+        pnh_.param<std::string>("primitives_config", config_dir + "/primitives.yaml")));
+    cost_map_ = sorts::CostMap::load(pnh_.param<std::string>("cost_map", config_dir + "/cost_map.bin"));
+    paths_ = sorts::ReferencePathSet::load(
+        pnh_.param<std::string>("reference_paths", config_dir + "/reference_paths.csv"), airport_);
+    value_ = std::make_unique<sorts::CostMapValueModel>(cost_map_);
+    reference_ = std::make_unique<sorts::PathReferenceModel>(
+        paths_, pnh_.param("reference/temperature_m", sorts::PathReferenceModel::kDefaultTemperature));
+
+    // Planner constants: ~config/planner and ~config/baseline (config/planner.yaml
+    // loaded as rosparams under ~config, since ~planner names the planner kind);
+    // absent keys keep the core's defaults.
+    const std::string planner_yaml = param_yaml(pnh_, "config/planner");
+    const std::string baseline_yaml = param_yaml(pnh_, "config/baseline");
+    config_ = planner_yaml.empty() ? sorts::PlannerConfig{}
+                                   : sorts::planner_config_from_yaml(planner_yaml, "rosparam ~config/planner");
+    baseline_config_ = baseline_yaml.empty()
+                           ? sorts::BaselineConfig{}
+                           : sorts::baseline_config_from_yaml(baseline_yaml, "rosparam ~config/baseline");
+
+    // Goal: runway and entry direction names -> the ego's arrival path.
+    std::string type_error;
+    runway_name_ = string_param(pnh_, "runway", "08", &type_error);
+    entry_name_ = string_param(pnh_, "entry", "W", &type_error);
+    traffic_runway_name_ = string_param(pnh_, "traffic_runway", "", &type_error);
+    resolve_goal();
+    if (!type_error.empty()) {
+      goal_error_ = type_error;
+      ROS_ERROR("sorts_planner %d: %s; not planning", aircraft_id_, goal_error_.c_str());
+    }
+
+    std::vector<double> wind;
+    pnh_.param("wind", wind, std::vector<double>{0.0, 0.0});
+    if (wind.size() >= 2 && std::isfinite(wind[0]) && std::isfinite(wind[1])) wind_ = {wind[0], wind[1]};
+    track_timeout_s_ = pnh_.param("track_timeout_s", 5.0);
+    tree_markers_ = pnh_.param("tree_markers", false);
+    max_marker_edges_ = pnh_.param("max_marker_edges", 3000);
+
+    sorts::IntentClientConfig ic;
+    ic.service = pnh_.param<std::string>("intent/service", ic.service);
+    ic.history_length = pnh_.param("intent/history_length", ic.history_length);
+    ic.call_deadline_ms = pnh_.param("intent/deadline_ms", ic.call_deadline_ms);
+    ic.cache_capacity = pnh_.param("intent/cache_capacity", ic.cache_capacity);
+    if (ic.history_length < 1) throw std::runtime_error("~intent/history_length must be >= 1");
+    intent_ = std::make_unique<sorts::ServiceIntentModel>(ic, library_->size());
+    history_keep_ = std::max(ic.history_length, 2) + 2;
+    history_dt_ = ic.history_dt;
+
+    // Publishers first: the lockstep simulator waits for our answers from
+    // the first decision picture on, so they must be connected before we
+    // subscribe to /traffic.
+    command_pub_ = nh_.advertise<sorts::AircraftCommand>("/aircraft_command", 10);
+    decision_pub_ = nh_.advertise<sorts::PlannerDecision>("/planner_decision", 10);
+    markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/planner_tree_markers", 2);
+
+    // dynamic_reconfigure in ~config/planner: its parameters are
+    // ~config/planner/c1, ..., the same rosparams as the file's keys.
+    reconfigure_ = std::make_unique<dynamic_reconfigure::Server<sorts::PlannerNodeConfig>>(
+        ros::NodeHandle(pnh_, "config/planner"));
+    reconfigure_->setCallback(
+        [this](sorts::PlannerNodeConfig& c, uint32_t) { on_reconfigure(c); });
+    rebuild_planners();
+
+    // Give the intent service (a torch model loading) time to come up before
+    // the first picture, so runs do not start in fallback by accident.
+    const double wait_s = pnh_.param("intent/wait_s", 30.0);
+    if (wait_s > 0.0 && !ros::service::waitForService(ic.service, ros::Duration(wait_s))) {
+      ROS_WARN("sorts_planner %d: intent service %s not up after %.0f s; deciding with uniform p_theta until it is",
+               aircraft_id_, ic.service.c_str(), wait_s);
+    }
+    traffic_sub_ = nh_.subscribe("/traffic", 20, &PlannerNode::on_traffic, this,
+                                 ros::TransportHints().tcpNoDelay());
+    ROS_INFO("sorts_planner: aircraft %d, %s planner, runway %s entry %s, budget %d iterations / %.0f ms, "
+             "intent service %s (deadline %.0f ms)",
+             aircraft_id_, planner_kind_.c_str(), runway_name_.c_str(), entry_name_.c_str(), config_.max_iterations,
+             config_.max_wall_ms, ic.service.c_str(), ic.call_deadline_ms);
+  }
+
+ private:
+  struct Track {
+    std::deque<Eigen::Vector3d> samples;  // history_dt apart, oldest first
+    Eigen::Vector3d latest = Eigen::Vector3d::Zero();
+    double last_time = -1.0;         // last picture with the aircraft
+    double last_sample_time = -1.0;  // time of samples.back()
+  };
+
+  void resolve_goal() {
+    goal_runway_ = airport_.runway_index(runway_name_);
+    const int entry = airport_.entry_index(entry_name_);
+    traffic_runway_ = traffic_runway_name_.empty() ? goal_runway_ : airport_.runway_index(traffic_runway_name_);
+    goal_error_.clear();
+    if (goal_runway_ < 0) {
+      goal_error_ = "unknown runway '" + runway_name_ + "' (~runway)";
+    } else if (entry < 0) {
+      goal_error_ = "unknown entry direction '" + entry_name_ + "' (~entry)";
+    } else if (traffic_runway_ < 0) {
+      goal_error_ = "unknown runway '" + traffic_runway_name_ + "' (~traffic_runway)";
+    } else {
+      const int path = paths_.index(sorts::PathKind::kArrival, goal_runway_, entry);
+      if (path < 0) {
+        goal_error_ = "no arrival reference path for entry " + entry_name_ + " to runway " + runway_name_;
+      } else {
+        reference_->set_agent_path(aircraft_id_, path);
+      }
+    }
+    if (!goal_error_.empty()) ROS_ERROR("sorts_planner %d: %s; not planning", aircraft_id_, goal_error_.c_str());
+  }
+
+  void on_reconfigure(sorts::PlannerNodeConfig& c) {
+    sorts::PlannerConfig next = config_;
+    next.c1 = c.c1;
+    next.c2 = c.c2;
+    next.max_iterations = c.max_iterations;
+    next.max_wall_ms = c.max_wall_ms;
+    next.separation.horizontal = c.separation_horizontal_m;
+    try {
+      sorts::validate_config(next);
+    } catch (const std::invalid_argument& e) {
+      ROS_ERROR("sorts_planner %d: reconfigure refused (%s); keeping the last configuration", aircraft_id_,
+                e.what());
+      c.c1 = config_.c1;
+      c.c2 = config_.c2;
+      c.max_iterations = config_.max_iterations;
+      c.max_wall_ms = config_.max_wall_ms;
+      c.separation_horizontal_m = config_.separation.horizontal;
+      return;
+    }
+    config_ = next;
+    baseline_config_.separation.horizontal = next.separation.horizontal;
+    // Callbacks run on the spinner thread, as does planning: rebuilding here
+    // cannot race a search.
+    if (mcts_ || baseline_) rebuild_planners();
+  }
+
+  void rebuild_planners() {
+    mcts_ = std::make_unique<sorts::MctsPlanner>(config_, *library_, airport_, *value_, *reference_, *intent_);
+    baseline_ = std::make_unique<sorts::BaselinePlanner>(baseline_config_, *library_, airport_, *reference_, *intent_);
+  }
+
+  void on_traffic(const sorts::Traffic::ConstPtr& msg) {
+    const double t = msg->header.stamp.toSec();
+    for (const sorts::AircraftState& a : msg->aircraft) {
+      if (!finite_state(a)) continue;
+      Track& tr = tracks_[a.id];
+      // Time went backwards (simulator reset) or a long gap: start over.
+      if (tr.last_time >= 0.0 && (t < tr.last_time || t - tr.last_time > track_timeout_s_)) {
+        tr.samples.clear();
+        tr.last_sample_time = -1.0;
+      }
+      // Samples history_dt apart (the intent model's 1 Hz), whatever the
+      // picture rate; pictures in between only update `latest`.
+      tr.latest = Eigen::Vector3d(a.position.x, a.position.y, a.position.z);
+      if (tr.last_sample_time < 0.0 || t - tr.last_sample_time >= history_dt_ - 1e-3) {
+        tr.samples.push_back(tr.latest);
+        tr.last_sample_time = t;
+        while (static_cast<int>(tr.samples.size()) > history_keep_) tr.samples.pop_front();
+      }
+      tr.last_time = t;
+    }
+    // Forget aircraft not seen for a while (removed, landed).
+    for (auto it = tracks_.begin(); it != tracks_.end();) {
+      it = (t - it->second.last_time > track_timeout_s_ || t < it->second.last_time - track_timeout_s_)
+               ? tracks_.erase(it)
+               : std::next(it);
+    }
+    if (msg->decision) decide(*msg);
+  }
+
+  // The episode manager sets ~runway and ~entry before each episode; a
+  // cached read costs nothing when they have not changed.
+  void refresh_goal() {
+    std::string runway, entry;
+    if (pnh_.getParamCached("runway", runway) && pnh_.getParamCached("entry", entry) &&
+        (runway != runway_name_ || entry != entry_name_)) {
+      runway_name_ = runway;
+      entry_name_ = entry;
+      resolve_goal();
+      ROS_INFO("sorts_planner %d: goal now runway %s via entry %s", aircraft_id_, runway_name_.c_str(),
+               entry_name_.c_str());
+    }
+  }
+
+  void decide(const sorts::Traffic& msg) {
+    refresh_goal();
+    if (!goal_error_.empty()) {
+      ROS_ERROR_THROTTLE(10.0, "sorts_planner %d: %s; not planning", aircraft_id_, goal_error_.c_str());
+      return;
+    }
+    const double t = msg.header.stamp.toSec();
+    situation_.time = t;
+    situation_.wind = wind_;
+    situation_.wind_sign = wind_.x() >= 0.0 ? +1 : -1;
+    situation_.agents.clear();
+    bool have_ego = false;
+    for (const sorts::AircraftState& a : msg.aircraft) {
+      const bool ego = a.id == aircraft_id_;
+      if (!finite_state(a) || !(a.airspeed > 0.0)) {
+        if (ego) {
+          ROS_ERROR_THROTTLE(5.0, "sorts_planner %d: own state is unusable (non-finite or zero airspeed); "
+                                  "no command for this picture", aircraft_id_);
+          return;
+        }
+        ROS_WARN_THROTTLE(10.0, "sorts_planner %d: ignoring aircraft %d: non-finite state or zero airspeed",
+                          aircraft_id_, a.id);
+        continue;
+      }
+      sorts::AgentInput in;
+      in.id = a.id;
+      in.pose.position = {a.position.x, a.position.y, a.position.z};
+      in.pose.heading = a.heading;
+      in.airspeed = a.airspeed;
+      in.vertical_rate = a.vertical_rate;
+      in.is_ego = ego;
+      in.goal_runway = ego ? goal_runway_ : traffic_runway_;
+      const auto tr = tracks_.find(a.id);
+      if (tr != tracks_.end()) {
+        in.history.assign(tr->second.samples.begin(), tr->second.samples.end());
+        // The last sample must be "now" (Situation contract): a decision
+        // between two samples ends the track with the current position.
+        if (tr->second.last_sample_time != t) in.history.push_back(in.pose.position);
+      }
+      if (in.history.empty()) in.history.push_back(in.pose.position);
+      have_ego = have_ego || ego;
+      situation_.agents.push_back(std::move(in));
+    }
+    if (!have_ego) {
+      // Normal between episodes: say it once per absence, not per picture.
+      if (!ego_absent_) ROS_INFO("sorts_planner %d: aircraft %d is not in the traffic picture; waiting for it",
+                                 aircraft_id_, aircraft_id_);
+      ego_absent_ = true;
+      return;
+    }
+    if (ego_absent_) ROS_INFO("sorts_planner %d: aircraft %d is in the picture; planning", aircraft_id_, aircraft_id_);
+    ego_absent_ = false;
+    intent_->begin_decision();
+    sorts::Decision d;
+    try {
+      d = planner_kind_ == "baseline" ? baseline_->plan(situation_) : mcts_->plan(situation_);
+    } catch (const std::exception& e) {
+      ROS_ERROR_THROTTLE(5.0, "sorts_planner %d: no decision for the picture at %.1f s: %s", aircraft_id_, t,
+                         e.what());
+      return;
+    }
+    if (intent_->decision_fell_back()) {
+      ROS_WARN_THROTTLE(10.0, "sorts_planner %d: intent service fallback (p_theta uniform): %s [%ld decisions so far]",
+                        aircraft_id_, intent_->stats().last_error.c_str(), intent_->stats().fallback_decisions);
+    }
+    sorts::AircraftCommand cmd;
+    cmd.header.stamp = ros::Time::now();
+    cmd.header.frame_id = "map";
+    cmd.decision_stamp = msg.header.stamp;
+    cmd.aircraft_id = aircraft_id_;
+    cmd.mode = sorts::AircraftCommand::MODE_PRIMITIVE;
+    cmd.primitive_id = d.primitive;
+    command_pub_.publish(cmd);
+
+    sorts::PlannerDecision tel;
+    tel.header.stamp = msg.header.stamp;
+    tel.header.frame_id = "map";
+    tel.aircraft_id = aircraft_id_;
+    tel.planner = planner_kind_;
+    tel.primitive_id = d.primitive;
+    tel.iterations = d.iterations;
+    tel.nodes = d.nodes;
+    tel.leaves_evaluated = d.leaves_evaluated;
+    tel.intent_calls = d.intent_calls;
+    tel.intent_fallbacks = static_cast<int32_t>(intent_->stats().fallback_decisions);
+    tel.latency_ms = d.latency_ms;
+    for (const sorts::ActionVisits& a : d.top) {
+      tel.top_actions.push_back(a.primitive);
+      tel.top_visits.push_back(a.visits);
+    }
+    decision_pub_.publish(tel);
+    if (tree_markers_ && planner_kind_ == "sorts" && markers_pub_.getNumSubscribers() > 0) publish_tree(msg);
+  }
+
+  // The ego's explored futures: one line per ego move in the tree, coloured
+  // from blue (one visit) to red (as many as the root).
+  void publish_tree(const sorts::Traffic& msg) {
+    const sorts::SearchTree& tree = mcts_->tree();
+    visualization_msgs::MarkerArray arr;
+    visualization_msgs::Marker m;
+    m.header.frame_id = "map";
+    m.header.stamp = msg.header.stamp;
+    m.ns = "planner_" + std::to_string(aircraft_id_);
+    m.id = 0;
+    m.type = visualization_msgs::Marker::LINE_LIST;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose.orientation.w = 1.0;
+    m.scale.x = 15.0;
+    const double root_visits = std::max(1, tree.size() > 0 ? tree.node(0).visits : 1);
+    int edges = 0;
+    for (int i = 1; i < tree.size() && edges < max_marker_edges_; ++i) {
+      const sorts::Node& n = tree.node(i);
+      if (n.parent < 0 || tree.node(n.parent).mover != 0 || n.visits < 1) continue;
+      const sorts::AgentNodeState& from = tree.states(n.parent)[0];
+      sorts::Pose start;
+      start.position = from.position;
+      start.heading = from.heading;
+      const Eigen::Matrix3Xd pts = library_->place(n.action, start);
+      const double w = std::log1p(n.visits) / std::log1p(root_visits);
+      std_msgs::ColorRGBA c;
+      c.r = static_cast<float>(w);
+      c.g = 0.2f;
+      c.b = static_cast<float>(1.0 - w);
+      c.a = static_cast<float>(0.3 + 0.7 * w);
+      for (int k = 0; k + 1 < pts.cols(); ++k) {
+        for (int e = 0; e < 2; ++e) {
+          geometry_msgs::Point p;
+          p.x = pts(0, k + e);
+          p.y = pts(1, k + e);
+          p.z = pts(2, k + e);
+          m.points.push_back(p);
+          m.colors.push_back(c);
+        }
+      }
+      ++edges;
+    }
+    if (m.points.empty()) m.action = visualization_msgs::Marker::DELETE;
+    arr.markers.push_back(m);
+    markers_pub_.publish(arr);
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  int aircraft_id_ = -1;
+  std::string planner_kind_;
+  sorts::Airport airport_;
+  std::unique_ptr<sorts::PrimitiveLibrary> library_;
+  sorts::CostMap cost_map_;
+  sorts::ReferencePathSet paths_;
+  std::unique_ptr<sorts::CostMapValueModel> value_;
+  std::unique_ptr<sorts::PathReferenceModel> reference_;
+  std::unique_ptr<sorts::ServiceIntentModel> intent_;
+  sorts::PlannerConfig config_;
+  sorts::BaselineConfig baseline_config_;
+  std::unique_ptr<sorts::MctsPlanner> mcts_;
+  std::unique_ptr<sorts::BaselinePlanner> baseline_;
+  std::unique_ptr<dynamic_reconfigure::Server<sorts::PlannerNodeConfig>> reconfigure_;
+  std::string runway_name_, entry_name_, traffic_runway_name_, goal_error_;
+  int goal_runway_ = -1, traffic_runway_ = -1;
+  bool ego_absent_ = false;
+  Eigen::Vector2d wind_ = Eigen::Vector2d::Zero();
+  double track_timeout_s_ = 5.0;
+  int history_keep_ = 13;
+  double history_dt_ = 1.0;
+  bool tree_markers_ = false;
+  int max_marker_edges_ = 3000;
+  std::unordered_map<int, Track> tracks_;
+  sorts::Situation situation_;
+  ros::Publisher command_pub_, decision_pub_, markers_pub_;
+  ros::Subscriber traffic_sub_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "sorts_planner");
+  ros::NodeHandle nh, pnh("~");
+  try {
+    PlannerNode node(nh, pnh);
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL("sorts_planner: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,232 @@
+"""Self-play episodes without ROS: scenarios (random or from YAML) and the
+judge that decides each aircraft's outcome from the traffic pictures.
+
+Outcomes (the paper's protocol): an autonomous aircraft succeeds when it is
+in its runway's goal region aligned with the runway; it fails by loss of
+separation when it and another aircraft come closer than d horizontally
+(both fail), off-track when it leaves the boundary, or by timeout. An
+aircraft that has failed or landed leaves the episode. Scripted and human
+aircraft are traffic: they are not judged, but they can cause a loss of
+separation.
+"""
+
+import dataclasses
+import math
+import os
+import zlib
+
+import numpy as np
+import yaml
+
+from sorts.experiments import metrics
+
+AUTONOMOUS, SCRIPTED, HUMAN = 0, 1, 2
+ROLES = {"autonomous": AUTONOMOUS, "scripted": SCRIPTED, "human": HUMAN}
+KT = 1852.0 / 3600.0
+
+
+@dataclasses.dataclass
+class AircraftSpec:
+    id: int
+    role: int = AUTONOMOUS
+    position: tuple = (0.0, 0.0, 0.0)   # [m] map (ignored for scripted aircraft)
+    heading: float = 0.0                 # [rad]
+    airspeed: float = 80 * KT            # [m/s]
+    runway: str = "26"                   # goal runway
+    entry: str = "E"                     # entry direction (selects the reference path)
+    script_file: str = ""
+    script_aircraft_id: int = 0
+
+
+@dataclasses.dataclass
+class Scenario:
+    name: str
+    aircraft: list
+    wind: tuple = (0.0, 0.0, 0.0)        # [m/s] air motion in map
+
+    def autonomous(self):
+        return [a for a in self.aircraft if a.role == AUTONOMOUS]
+
+
+def episode_seed(seed, episode):
+    """A seed per episode that depends only on (seed, episode index), so a
+    resumed run replays exactly the episodes it has not finished."""
+    return zlib.crc32(("%d/%d" % (seed, episode)).encode()) & 0x7FFFFFFF  # fits int32 fields
+
+
+def sector_name(airport, bearing):
+    """Name of the compass entry direction nearest to a bearing."""
+    best = min(airport.entry_directions,
+               key=lambda e: abs(math.remainder(bearing - e.bearing, 2 * math.pi)))
+    return best.name
+
+
+def random_scenario(airport, agents, seed, runway="26", compass=False, min_separation_deg=30.0,
+                    entry_altitude_agl=None, airspeed=80 * KT, name=None):
+    """M autonomous aircraft on the spawn ring at distinct random bearings
+    (or distinct compass directions), at pattern-entry altitude, heading for
+    the airport, all landing on `runway` via the reference path of their entry
+    direction."""
+    if airport.runway_index(runway) < 0:
+        raise ValueError("unknown runway %r (airport has %s)" % (runway, [r.name for r in airport.runways]))
+    if agents < 1:
+        raise ValueError("need at least one aircraft")
+    rng = np.random.default_rng(seed)
+    if compass:
+        if agents > len(airport.entry_directions):
+            raise ValueError("only %d compass directions for %d aircraft" % (len(airport.entry_directions), agents))
+        picks = rng.choice(len(airport.entry_directions), size=agents, replace=False)
+        bearings = [airport.entry_directions[i].bearing for i in picks]
+    else:
+        gap = math.radians(min_separation_deg)
+        if agents * gap > 2 * math.pi:
+            raise ValueError("%d aircraft cannot be %g deg apart on the ring" % (agents, min_separation_deg))
+        bearings = []
+        while len(bearings) < agents:
+            b = float(rng.uniform(-math.pi, math.pi))
+            if all(abs(math.remainder(b - o, 2 * math.pi)) >= gap for o in bearings):
+                bearings.append(b)
+    z = airport.pattern_altitude_msl() + (entry_altitude_agl if entry_altitude_agl is not None else 150.0)
+    aircraft = []
+    for i, b in enumerate(bearings):
+        p = airport.spawn_point(b)
+        inbound = math.atan2(airport.reference_point[1] - p[1], airport.reference_point[0] - p[0])
+        aircraft.append(AircraftSpec(i, AUTONOMOUS, (float(p[0]), float(p[1]), z), inbound, airspeed, runway,
+                                     sector_name(airport, b)))
+    return Scenario(name or "random_%d" % seed, aircraft)
+
+
+def _resolve(path_text):
+    """`$(find sorts)` and environment variables in a scenario's file paths."""
+    from sorts.paths import share_dir
+
+    if "$(find sorts)" in path_text:
+        path_text = path_text.replace("$(find sorts)", share_dir())
+    return os.path.expandvars(path_text)
+
+
+def load_scenario(path):
+    """A scenario YAML: {name, wind: [x, y, z], aircraft: [{id, role, position,
+    heading_deg, airspeed_kt, runway, entry, script_file, script_aircraft_id}]}.
+    Autonomous aircraft ids must be 0 .. M-1 (the planners' ids);
+    `$(find sorts)` in a script_file means the package folder."""
+    with open(path) as f:
+        try:
+            doc = yaml.safe_load(f)
+        except yaml.YAMLError as e:
+            raise ValueError("%s: not valid YAML: %s" % (path, e)) from None
+    if not isinstance(doc, dict) or not isinstance(doc.get("aircraft"), list) or not doc["aircraft"]:
+        raise ValueError("%s: expected a map with a non-empty 'aircraft' list" % path)
+    out = []
+    for k, a in enumerate(doc["aircraft"]):
+        where = "%s: aircraft[%d]" % (path, k)
+        try:
+            role = ROLES[a.get("role", "autonomous")]
+            out.append(AircraftSpec(int(a["id"]), role, tuple(float(v) for v in a.get("position", (0, 0, 0))),
+                                    math.radians(float(a.get("heading_deg", 0.0))),
+                                    float(a.get("airspeed_kt", 80.0)) * KT, str(a.get("runway", "26")),
+                                    str(a.get("entry", "E")), _resolve(str(a.get("script_file", ""))),
+                                    int(a.get("script_aircraft_id", a["id"]))))
+        except KeyError as e:
+            raise ValueError("%s: missing or unknown %s" % (where, e)) from None
+        except (TypeError, ValueError) as e:
+            raise ValueError("%s: %s" % (where, e)) from None
+        if role == AUTONOMOUS and len(out[-1].position) != 3:
+            raise ValueError("%s: position must be [x, y, z]" % where)
+    ids = [a.id for a in out]
+    if len(set(ids)) != len(ids):
+        raise ValueError("%s: duplicate aircraft ids %s" % (path, ids))
+    wind = tuple(float(v) for v in doc.get("wind", (0.0, 0.0, 0.0)))
+    return Scenario(str(doc.get("name", path)), out, (wind + (0.0, 0.0, 0.0))[:3])
+
+
+class EpisodeJudge:
+    """Decides outcomes picture by picture and keeps the tracks."""
+
+    def __init__(self, airport, scenario, separation=500.0, max_time=1200.0):
+        self.airport = airport
+        self.scenario = scenario
+        self.separation = separation
+        self.max_time = max_time
+        self.specs = {a.id: a for a in scenario.aircraft}
+        self.runway = {a.id: airport.runway_index(a.runway) for a in scenario.autonomous()}
+        for ident, r in self.runway.items():
+            if r < 0:
+                raise ValueError("aircraft %d: unknown runway %r" % (ident, self.specs[ident].runway))
+        self.outcome = {}          # id -> (outcome, time, detail)
+        self.tracks = {}           # id -> list of (t, x, y, z)
+        self.steps = {a.id: 0 for a in scenario.autonomous()}
+        self.start_time = None
+
+    def active(self, ident):
+        return ident not in self.outcome
+
+    def update(self, t, states, decision=False):
+        """Feed one picture (t [s], dicts with id, position, heading).
+        Returns the outcomes decided at this picture: [(id, outcome, detail)]."""
+        if self.start_time is None:
+            self.start_time = t
+        present = [s for s in states if self.active(s["id"])]
+        for s in present:
+            self.tracks.setdefault(s["id"], []).append((t, *(float(v) for v in s["position"])))
+            if decision and s["id"] in self.steps:
+                self.steps[s["id"]] += 1
+        decided = []
+
+        def decide(ident, outcome, detail):
+            if ident in self.runway and self.active(ident):
+                self.outcome[ident] = (outcome, t, detail)
+                decided.append((ident, outcome, detail))
+
+        for s in present:
+            ident = s["id"]
+            if ident not in self.runway:
+                continue
+            x, y, z = (float(v) for v in s["position"])
+            if not all(math.isfinite(v) for v in (x, y, z, s["heading"])):
+                decide(ident, "off_track", "non-finite state")
+            elif self.airport.in_goal(self.runway[ident], x, y, z, s["heading"]):
+                decide(ident, "success", "in the goal region of runway %s" % self.specs[ident].runway)
+            elif self.airport.outside_boundary(x, y, z):
+                decide(ident, "off_track", "left the %.0f km boundary" % (self.airport.boundary_radius / 1000))
+        # Loss of separation between any two aircraft still in the episode.
+        live = [s for s in present if self.active(s["id"]) or s["id"] not in self.runway]
+        for i in range(len(live)):
+            for j in range(i + 1, len(live)):
+                a, b = live[i], live[j]
+                d = math.hypot(a["position"][0] - b["position"][0], a["position"][1] - b["position"][1])
+                if d < self.separation:
+                    for me, other in ((a, b), (b, a)):
+                        decide(me["id"], "loss_of_separation", "%.0f m from aircraft %d" % (d, other["id"]))
+        if t - self.start_time >= self.max_time:
+            for ident in self.runway:
+                decide(ident, "timeout", "%.0f s without landing" % (t - self.start_time))
+        return decided
+
+    def done(self):
+        return all(not self.active(i) for i in self.runway)
+
+    def rows(self, references=None, latencies=None, fallbacks=None):
+        """One result row per autonomous aircraft (see metrics.aggregate).
+        references: {id: (M, 3) reference path}; latencies: {id: [ms, ...]}."""
+        tracks = {i: (np.array(v)[:, 0], np.array(v)[:, 1:4]) for i, v in self.tracks.items() if v}
+        sep = metrics.separation_figures(tracks, self.separation)
+        out = []
+        for ident in sorted(self.runway):
+            outcome, t_end, detail = self.outcome.get(ident, ("timeout", None, "episode stopped"))
+            row = {"aircraft": ident, "runway": self.specs[ident].runway, "entry": self.specs[ident].entry,
+                   "outcome": outcome, "detail": detail,
+                   "time_s": (t_end - self.start_time) if t_end is not None and self.start_time is not None else None,
+                   "steps": self.steps.get(ident, 0),
+                   "closest_approach_m": sep.get(ident, {}).get("closest_approach_m"),
+                   "time_below_d_s": sep.get(ident, {}).get("time_below_d_s", 0.0),
+                   "reference_error_km": None, "reference_error_aligned_km": None}
+            if outcome == "success" and references and ident in references and ident in tracks:
+                row["reference_error_km"], row["reference_error_aligned_km"] = metrics.reference_error_km(
+                    tracks[ident][1], references[ident])
+            lat = (latencies or {}).get(ident) or []
+            row["decision_ms_median"] = float(np.median(lat)) if lat else None
+            row["decision_ms_p95"] = float(np.percentile(lat, 95)) if lat else None
+            row["intent_fallbacks"] = (fallbacks or {}).get(ident)
+            out.append(row)
+        return out

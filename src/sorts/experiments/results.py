@@ -1,0 +1,126 @@
+"""An experiment's output folder: episodes.csv (one row per autonomous
+aircraft per episode, appended and flushed as each episode ends), the
+episodes/ folder (tracks CSV, LCM log, PNG per episode) and metrics.json
+(aggregates with 95 % intervals). Re-opening a folder continues where a run
+stopped: finished episodes are kept and skipped, an unfinished one is run
+again from its start."""
+
+import collections
+import csv
+import glob
+import json
+import os
+
+import numpy as np
+
+from sorts.experiments import metrics
+
+COLUMNS = ["episode", "seed", "scenario", "planner", "agents", "aircraft", "runway", "entry", "outcome", "detail",
+           "time_s", "steps", "closest_approach_m", "time_below_d_s", "reference_error_km",
+           "reference_error_aligned_km", "decision_ms_median", "decision_ms_p95", "intent_fallbacks"]
+NUMERIC = {"time_s", "closest_approach_m", "time_below_d_s", "reference_error_km", "reference_error_aligned_km",
+           "decision_ms_median", "decision_ms_p95"}
+INTEGER = {"episode", "seed", "agents", "aircraft", "steps", "intent_fallbacks"}
+
+
+def _parse(row):
+    out = dict(row)
+    for key in NUMERIC | INTEGER:
+        value = row.get(key, "")
+        if value in ("", "None", None):
+            out[key] = None
+        else:
+            out[key] = int(value) if key in INTEGER else float(value)
+    return out
+
+
+class ResultStore:
+    def __init__(self, folder, config):
+        self.folder = folder
+        self.config = config
+        os.makedirs(os.path.join(folder, "episodes"), exist_ok=True)
+        self.csv_path = os.path.join(folder, "episodes.csv")
+        self.rows = []
+        if os.path.isfile(self.csv_path):
+            with open(self.csv_path, newline="") as f:
+                reader = csv.DictReader(f)
+                if reader.fieldnames != COLUMNS:
+                    raise ValueError("%s: columns %s are not this version's %s; use another out folder"
+                                     % (self.csv_path, reader.fieldnames, COLUMNS))
+                self.rows = [_parse(r) for r in reader]
+            self._check_config()
+        else:
+            with open(self.csv_path, "w", newline="") as f:
+                csv.DictWriter(f, COLUMNS).writeheader()
+        with open(os.path.join(folder, "config.json"), "w") as f:
+            json.dump(config, f, indent=2, sort_keys=True)
+
+    def _check_config(self):
+        """A resumed run must use the same arguments, or its numbers would mix."""
+        path = os.path.join(self.folder, "config.json")
+        if not os.path.isfile(path):
+            return
+        with open(path) as f:
+            old = json.load(f)
+        keys = ("agents", "planner", "seed", "scenario", "separation_m", "runway", "compass", "max_episode_s",
+                "budget", "separation_margin_m")
+        diff = {k: (old.get(k), self.config.get(k)) for k in keys if old.get(k) != self.config.get(k)}
+        if diff:
+            raise ValueError("%s holds a run with other arguments %s; resume with the same ones or use another "
+                             "out folder" % (self.folder, diff))
+
+    def done_episodes(self):
+        return sorted({r["episode"] for r in self.rows})
+
+    def episode_path(self, episode, suffix):
+        return os.path.join(self.folder, "episodes", "ep_%04d%s" % (episode, suffix))
+
+    def add_episode(self, rows):
+        """Append one finished episode's rows (flushed to disk at once)."""
+        with open(self.csv_path, "a", newline="") as f:
+            writer = csv.DictWriter(f, COLUMNS)
+            for r in rows:
+                writer.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in COLUMNS})
+            f.flush()
+            os.fsync(f.fileno())
+        self.rows.extend(rows)
+
+    def metrics(self):
+        """metrics.json's content for every row so far (written atomically)."""
+        episodes = sorted({r["episode"] for r in self.rows})
+        out = dict(self.config)
+        out["episodes"] = len(episodes)
+        out.update(metrics.aggregate(self.rows))
+        path = os.path.join(self.folder, "metrics.json")
+        tmp = path + ".tmp"
+        with open(tmp, "w") as f:
+            json.dump(out, f, indent=2, sort_keys=True)
+        os.replace(tmp, path)
+        return out
+
+
+def write_tracks_csv(path, episode, tracks, roles):
+    """Tracks of one episode: episode, aircraft, role, t, x, y, z (SI)."""
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["episode", "aircraft", "role", "t_s", "x_m", "y_m", "z_m"])
+        for ident in sorted(tracks):
+            for t, x, y, z in tracks[ident]:
+                w.writerow([episode, ident, roles.get(ident, ""), "%.2f" % t, "%.2f" % x, "%.2f" % y, "%.2f" % z])
+
+
+def read_tracks_csv(folder):
+    """{(episode, aircraft): (t [s] (n,), xy [m] (n, 2))}, in time order, from
+    the episodes/ep_NNNN_tracks.csv files of an experiment folder
+    (write_tracks_csv's format)."""
+    samples = collections.defaultdict(list)
+    for path in sorted(glob.glob(os.path.join(folder, "episodes", "ep_*_tracks.csv"))):
+        with open(path, newline="") as f:
+            for row in csv.DictReader(f):
+                samples[(int(row["episode"]), int(row["aircraft"]))].append(
+                    (float(row["t_s"]), float(row["x_m"]), float(row["y_m"])))
+    out = {}
+    for key, rows in samples.items():
+        a = np.array(sorted(rows))
+        out[key] = (a[:, 0], a[:, 1:3])
+    return out

@@ -1,0 +1,11 @@
+"""The flight simulator: what flies the aircraft.
+
+* ``flight_dynamics`` point-mass fixed-wing dynamics for a fleet, with wind
+* ``autopilot``       ROSplane-style loops holding airspeed, bank and vertical rate
+* ``simulator``       the simulator core without ROS: roles, commands, scripted tracks
+* ``flight_sim_node`` the flight_sim node: the core on ROS (topics, services, clock)
+* ``bench``           how much faster than real time it runs
+
+Imports: ``sorts.maps``, ``sorts.traffic``, the package face, and the
+generated ROS interfaces (``sorts.msg``, ``sorts.srv``) in the node only.
+"""

@@ -1,0 +1,328 @@
+"""The flight_sim node: sorts.sim.simulator.Simulator on ROS.
+
+Publishes (sim time stamps)
+  /traffic             sorts/Traffic, every 1/~rate sim seconds; `decision` set
+                       every ~decision_period sim seconds
+  /clock               rosgraph_msgs/Clock, every integration step
+  /tf                  map -> aircraft_<id>, with each picture
+  /flight_sim/status   sorts/SimStatus, with each picture
+Subscribes
+  /aircraft_command    sorts/AircraftCommand (primitive or set-points)
+  /teleop/joy          sensor_msgs/Joy, set-points for aircraft with the human role
+Services
+  /flight_sim/spawn, /flight_sim/remove, /flight_sim/reset
+
+Clock modes (~clock_mode): `realtime` paces sim time to the wall clock times
+~real_time_factor; `lockstep` runs as fast as it can and, at every decision
+picture, waits until each autonomous aircraft has answered (or
+~decision_deadline wall seconds pass: the aircraft keeps its last command and
+the miss is counted).
+"""
+
+import math
+import os
+import threading
+import time
+
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import TransformStamped
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Joy
+
+from sorts.maps import airport as airport_model
+from sorts.maps import primitives
+from sorts.sim import simulator
+from sorts.traffic import trajair
+from sorts.sim.flight_dynamics import KT, Wind
+from sorts.msg import AircraftCommand, AircraftState, Event, SimStatus, Traffic
+from sorts.srv import (RemoveAircraft, RemoveAircraftResponse, ResetSimulation, ResetSimulationResponse,
+                       SpawnAircraft, SpawnAircraftResponse)
+
+FPM = 0.3048 / 60.0
+
+
+def quaternion_from_euler(roll, pitch, yaw):
+    """ZYX (yaw, pitch, roll) Euler angles -> (x, y, z, w)."""
+    cr, sr = math.cos(roll / 2), math.sin(roll / 2)
+    cp, sp = math.cos(pitch / 2), math.sin(pitch / 2)
+    cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
+    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
+
+
+def attitude(state):
+    """REP 103 body attitude (x forward, y left, z up) of an aircraft state.
+    Our bank is positive for a left turn, which is a negative roll about x;
+    a climb is a negative pitch about y."""
+    gamma = math.asin(max(-1.0, min(1.0, state["vertical_rate"] / max(state["airspeed"], 1.0))))
+    return quaternion_from_euler(-state["bank"], -gamma, state["heading"])
+
+
+def state_message(state, stamp, frame_id):
+    m = AircraftState()
+    m.header.stamp, m.header.frame_id = stamp, frame_id
+    m.id, m.role = state["id"], state["role"]
+    m.position.x, m.position.y, m.position.z = (float(v) for v in state["position"])
+    m.velocity.x, m.velocity.y, m.velocity.z = (float(v) for v in state["velocity"])
+    m.heading, m.airspeed = state["heading"], state["airspeed"]
+    m.bank, m.vertical_rate = state["bank"], state["vertical_rate"]
+    return m
+
+
+def load_script(path, aircraft_id):
+    """The track a scripted aircraft replays: a TrajAir scene file (one of its
+    aircraft) or a CSV track (x_km,y_km,z_km at 1 Hz)."""
+    if not os.path.isfile(path):
+        raise ValueError("script file %s not found" % path)
+    if path.endswith(".csv"):
+        return trajair.read_csv_track(path, aircraft_id)
+    scene = trajair.read_scene(path)
+    if aircraft_id not in scene.tracks:
+        raise ValueError("%s has no aircraft %d (has %s)" % (path, aircraft_id, sorted(scene.tracks)))
+    return scene.tracks[aircraft_id]
+
+
+class FlightSimNode:
+    def __init__(self):
+        self.rate = float(rospy.get_param("~rate", 1.0))                  # pictures per sim second
+        self.decision_period = float(rospy.get_param("~decision_period", 10.0))  # sim s
+        self.mode = rospy.get_param("~clock_mode", "realtime")
+        self.real_time_factor = float(rospy.get_param("~real_time_factor", 1.0))
+        self.deadline = float(rospy.get_param("~decision_deadline", 5.0))  # wall s
+        self.publish_tf = bool(rospy.get_param("~publish_tf", True))
+        self.max_sim_time = float(rospy.get_param("~max_sim_time", 0.0))   # 0: forever
+        # Lockstep runs should not start before their planners listen.
+        self.wait_for_subscribers = int(rospy.get_param("~wait_for_subscribers", 0))
+        if self.mode not in ("realtime", "lockstep"):
+            raise ValueError("~clock_mode must be 'realtime' or 'lockstep', not %r" % self.mode)
+        if not (self.rate > 0 and self.decision_period > 0 and self.real_time_factor > 0):
+            raise ValueError("~rate, ~decision_period and ~real_time_factor must be positive")
+
+        self.airport = airport_model.from_rosparam(rospy.get_param("~airport_namespace", "/airport"))
+        library = primitives.load_library(rospy.get_param("~primitives_config", "") or None)
+        self.sim = simulator.Simulator(library, self.airport, dt=float(rospy.get_param("~dt", 0.05)),
+                                       wind=self._wind(rospy.get_param("~wind", [0.0, 0.0, 0.0]),
+                                                       rospy.get_param("~gust_std", 0.0), rospy.get_param("~seed", 0)),
+                                       track_ground_path=bool(rospy.get_param("~track_ground_path", True)))
+        self.lock = threading.RLock()
+        self.answered = set()
+        self.answer_event = threading.Event()
+        self.pending_stamp = None
+        self.misses = {}
+        self.decisions = 0
+        self.wall_start = time.monotonic()
+        self.sim_start = 0.0
+
+        self.traffic_pub = rospy.Publisher("/traffic", Traffic, queue_size=10)
+        self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
+        self.status_pub = rospy.Publisher("/flight_sim/status", SimStatus, queue_size=10)
+        self.events_pub = rospy.Publisher("/sorts/events", Event, queue_size=100)
+        self.tf = tf2_ros.TransformBroadcaster() if self.publish_tf else None
+        rospy.Subscriber("/aircraft_command", AircraftCommand, self.on_command, queue_size=100)
+        rospy.Subscriber("/teleop/joy", Joy, self.on_joy, queue_size=10)
+        rospy.Service("/flight_sim/spawn", SpawnAircraft, self.on_spawn)
+        rospy.Service("/flight_sim/remove", RemoveAircraft, self.on_remove)
+        rospy.Service("/flight_sim/reset", ResetSimulation, self.on_reset)
+        for spec in rospy.get_param("~aircraft", []):
+            self.spawn_from_param(spec)
+
+    @staticmethod
+    def _wind(vector, gust_std, seed):
+        vector = list(vector) + [0.0] * (3 - len(vector))
+        return Wind(steady=np.array(vector[:3], dtype=float), gust_std=float(gust_std), seed=int(seed))
+
+    # ---- spawning ------------------------------------------------------------
+    def spawn_from_param(self, spec):
+        """Spawn one aircraft from a ~aircraft entry: {id, role, position [m], heading_deg,
+        airspeed_kt, script_file, script_aircraft_id, script_time_offset}."""
+        role = {"autonomous": simulator.AUTONOMOUS, "scripted": simulator.SCRIPTED,
+                "human": simulator.HUMAN}.get(spec.get("role", "autonomous"))
+        try:
+            if role is None:
+                raise ValueError("unknown role %r" % spec.get("role"))
+            self.spawn(int(spec["id"]), role, spec.get("position", [0.0, 0.0, 0.0]),
+                       math.radians(float(spec.get("heading_deg", 0.0))), float(spec.get("airspeed_kt", 80.0)) * KT,
+                       spec.get("script_file", ""), int(spec.get("script_aircraft_id", spec["id"])),
+                       float(spec.get("script_time_offset", 0.0)))
+        except (KeyError, ValueError, OSError) as e:
+            rospy.logerr("flight_sim: cannot spawn %s: %s", spec, e)
+
+    def spawn(self, aircraft_id, role, position, heading, airspeed, script_file="", script_id=0, offset=0.0):
+        script = load_script(script_file, script_id) if role == simulator.SCRIPTED else None
+        with self.lock:
+            self.sim.spawn(aircraft_id, role, position, heading, airspeed, script, offset)
+            if role == simulator.AUTONOMOUS:
+                self.misses.setdefault(aircraft_id, 0)
+        rospy.loginfo("flight_sim: spawned %s aircraft %d", simulator.ROLE_NAMES[role], aircraft_id)
+        self.event("spawn", aircraft_id, simulator.ROLE_NAMES[role])
+
+    def on_spawn(self, req):
+        try:
+            self.spawn(req.id, req.role, [req.position.x, req.position.y, req.position.z], req.heading,
+                       req.airspeed, req.script_file, req.script_aircraft_id, req.script_time_offset)
+            return SpawnAircraftResponse(True, "")
+        except (ValueError, OSError) as e:
+            rospy.logwarn("flight_sim: spawn refused: %s", e)
+            return SpawnAircraftResponse(False, str(e))
+
+    def on_remove(self, req):
+        with self.lock:
+            try:
+                self.sim.remove(req.id)
+            except ValueError as e:
+                return RemoveAircraftResponse(False, str(e))
+            self.misses.pop(req.id, None)
+        rospy.loginfo("flight_sim: removed aircraft %d", req.id)
+        self.event("removed", req.id, "by request")
+        return RemoveAircraftResponse(True, "")
+
+    def on_reset(self, req):
+        wind = None
+        if len(req.wind) or req.gust_std:
+            if not all(math.isfinite(v) for v in list(req.wind) + [req.gust_std]) or req.gust_std < 0:
+                return ResetSimulationResponse(False, "wind must be finite and gust_std >= 0")
+            wind = self._wind(req.wind or self.sim.dynamics.wind.steady, req.gust_std, req.seed)
+        with self.lock:
+            self.sim.reset(wind)
+            self.misses.clear()
+            self.decisions = 0
+            self.wall_start, self.sim_start = time.monotonic(), 0.0
+        rospy.loginfo("flight_sim: reset")
+        self.event("reset", -1, "")
+        return ResetSimulationResponse(True, "")
+
+    # ---- commands ------------------------------------------------------------
+    def on_command(self, msg):
+        with self.lock:
+            if msg.mode == AircraftCommand.MODE_PRIMITIVE:
+                ok, reason = self.sim.command_primitive(msg.aircraft_id, msg.primitive_id)
+            elif msg.mode == AircraftCommand.MODE_SETPOINTS:
+                ok, reason = self.sim.command_setpoints(msg.aircraft_id, msg.airspeed, msg.bank, msg.vertical_rate)
+            else:
+                ok, reason = False, "unknown command mode %d" % msg.mode
+            if not ok:
+                rospy.logwarn_throttle(2.0, "flight_sim: command refused: %s" % reason)
+            elif reason:
+                rospy.logwarn_throttle(2.0, "flight_sim: aircraft %d: %s" % (msg.aircraft_id, reason))
+            if self.pending_stamp is not None and msg.decision_stamp == self.pending_stamp:
+                self.answered.add(msg.aircraft_id)
+                self.answer_event.set()
+
+    def on_joy(self, msg):
+        """Axes: 0 bank (+-30 deg, left positive), 1 vertical rate (+-1000 ft/min),
+        3 airspeed (-1 .. 1 -> 60 .. 120 kt)."""
+        axes = list(msg.axes) + [0.0] * 4
+        with self.lock:
+            humans = [a.id for a in self.sim.aircraft.values() if a.role == simulator.HUMAN]
+            for ident in humans:
+                self.sim.command_setpoints(ident, (90.0 + 30.0 * axes[3]) * KT, math.radians(30.0) * axes[0],
+                                           1000.0 * FPM * axes[1])
+
+    def event(self, kind, aircraft_id, text, t=None):
+        msg = Event(kind=kind, aircraft_id=aircraft_id, text=text)
+        msg.header.stamp = rospy.Time.from_sec(self.sim.time if t is None else t)
+        self.events_pub.publish(msg)
+
+    # ---- the loop ------------------------------------------------------------
+    def publish(self, decision):
+        with self.lock:
+            stamp = rospy.Time.from_sec(self.sim.time)
+            states = self.sim.states()
+            for t, ident, text in self.sim.events:
+                rospy.loginfo("flight_sim: t=%.1f aircraft %d: %s", t, ident, text)
+                self.event("track_end", ident, text, t)
+            self.sim.events.clear()
+            if decision:
+                self.pending_stamp = stamp
+                self.answered = set()
+                self.answer_event.clear()
+                self.decisions += 1
+            # Copied under the lock: a removal may come in while we publish.
+            misses = sorted(self.misses.items())
+        traffic = Traffic()
+        traffic.header.stamp, traffic.header.frame_id = stamp, self.airport.frame_id
+        traffic.aircraft = [state_message(s, stamp, self.airport.frame_id) for s in states]
+        traffic.decision = decision
+        self.traffic_pub.publish(traffic)
+        if self.tf is not None and states:
+            transforms = []
+            for s in states:
+                t = TransformStamped()
+                t.header.stamp, t.header.frame_id = stamp, self.airport.frame_id
+                t.child_frame_id = "aircraft_%d" % s["id"]
+                t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = \
+                    (float(v) for v in s["position"])
+                q = attitude(s)
+                t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w = q
+                transforms.append(t)
+            self.tf.sendTransform(transforms)
+        status = SimStatus()
+        status.header.stamp = stamp
+        status.sim_time = self.sim.time
+        wall = max(time.monotonic() - self.wall_start, 1e-6)
+        status.real_time_factor = (self.sim.time - self.sim_start) / wall
+        status.decisions = self.decisions
+        status.aircraft_ids = [i for i, _ in misses]
+        status.deadline_misses = [n for _, n in misses]
+        self.status_pub.publish(status)
+        return stamp
+
+    def wait_for_answers(self):
+        """Lockstep: block until every autonomous aircraft answered the pending
+        decision picture, or the wall-clock deadline passed."""
+        deadline = time.monotonic() + self.deadline
+        while not rospy.is_shutdown():
+            with self.lock:
+                waiting = [i for i in self.misses if i in self.sim.aircraft and i not in self.answered]
+                if not waiting:
+                    return
+                if time.monotonic() >= deadline:
+                    for i in waiting:
+                        self.misses[i] += 1
+                    rospy.logwarn_throttle(5.0, "flight_sim: no answer from aircraft %s within %.1f s; they keep "
+                                                "their last command" % (waiting, self.deadline))
+                    return
+                self.answer_event.clear()
+            self.answer_event.wait(0.01)
+
+    def run(self):
+        steps_per_picture = max(1, int(round(1.0 / (self.rate * self.sim.dt))))
+        pictures_per_decision = max(1, int(round(self.decision_period * self.rate)))
+        picture = 0
+        if self.wait_for_subscribers > 0:
+            rospy.loginfo("flight_sim: waiting for %d subscribers of /traffic", self.wait_for_subscribers)
+            while self.traffic_pub.get_num_connections() < self.wait_for_subscribers and not rospy.is_shutdown():
+                time.sleep(0.05)
+            self.wall_start = time.monotonic()
+        rospy.loginfo("flight_sim: %s clock, %.0f Hz pictures, decisions every %.1f s, %d aircraft",
+                      self.mode, self.rate, self.decision_period, len(self.sim.aircraft))
+        while not rospy.is_shutdown():
+            decision = picture % pictures_per_decision == 0
+            self.publish(decision)
+            picture += 1
+            if decision and self.mode == "lockstep":
+                self.wait_for_answers()
+            for _ in range(steps_per_picture):
+                with self.lock:
+                    self.sim.step()
+                    now = self.sim.time
+                self.clock_pub.publish(Clock(clock=rospy.Time.from_sec(now)))
+                if self.mode == "realtime":
+                    ahead = (now - self.sim_start) / self.real_time_factor - (time.monotonic() - self.wall_start)
+                    if ahead > 0:
+                        time.sleep(ahead)
+            if self.max_sim_time and self.sim.time >= self.max_sim_time:
+                rospy.loginfo("flight_sim: reached ~max_sim_time %.0f s", self.max_sim_time)
+                return
+
+
+def main():
+    rospy.init_node("flight_sim")
+    try:
+        node = FlightSimNode()
+    except (ValueError, RuntimeError, OSError) as e:
+        rospy.logfatal("flight_sim: %s", e)
+        raise SystemExit(1)
+    node.run()

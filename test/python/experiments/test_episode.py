@@ -1,0 +1,96 @@
+"""Self-play episodes without ROS: scenarios and the outcome judge."""
+import math
+
+import numpy as np
+import pytest
+
+from sorts.experiments import episode
+
+
+def state(ident, x, y, z, heading):
+    return {"id": ident, "position": (x, y, z), "heading": heading}
+
+
+def test_random_scenarios_are_seeded_and_spread_on_the_ring(kbtp):
+    a = episode.random_scenario(kbtp, 4, seed=7)
+    b = episode.random_scenario(kbtp, 4, seed=7)
+    assert [s.position for s in a.aircraft] == [s.position for s in b.aircraft]
+    assert episode.random_scenario(kbtp, 4, seed=8).aircraft[0].position != a.aircraft[0].position
+    bearings = []
+    for s in a.aircraft:
+        rel = np.array(s.position[:2]) - np.asarray(kbtp.reference_point)
+        assert np.hypot(*rel) == pytest.approx(kbtp.spawn_ring_radius)
+        bearing = math.atan2(rel[1], rel[0])
+        bearings.append(bearing)
+        # Heading inbound, entry direction = the compass sector of the spawn point.
+        assert abs(math.remainder(s.heading - (bearing + math.pi), 2 * math.pi)) < 1e-9
+        assert s.entry == episode.sector_name(kbtp, bearing)
+        assert s.runway == "26" and s.position[2] > kbtp.pattern_altitude_msl()
+    for i in range(4):
+        for j in range(i + 1, 4):
+            assert abs(math.remainder(bearings[i] - bearings[j], 2 * math.pi)) >= math.radians(30) - 1e-9
+    compass = episode.random_scenario(kbtp, 3, seed=1, compass=True)
+    assert len({s.entry for s in compass.aircraft}) == 3
+    with pytest.raises(ValueError, match="unknown runway"):
+        episode.random_scenario(kbtp, 2, seed=1, runway="17")
+
+
+def test_episode_seeds_depend_only_on_seed_and_index():
+    assert episode.episode_seed(1, 5) == episode.episode_seed(1, 5)
+    assert len({episode.episode_seed(1, i) for i in range(100)}) == 100
+
+
+def test_landing_loss_of_separation_offtrack_and_timeout(kbtp):
+    fe = kbtp.field_elevation
+    sc = episode.Scenario("t", [episode.AircraftSpec(i, runway="26") for i in range(4)])
+    judge = episode.EpisodeJudge(kbtp, sc, separation=500.0, max_time=100.0)
+    # 0 flies down runway 26's final (heading west) and enters its goal region at t = 10.
+    # 1 and 2 converge head-on north of the field and meet at t = 5.
+    # 3 is 11 km out, flying away: it leaves the 12 km boundary at t = 11.
+    decided = {}
+    for t in range(0, 101):
+        states = [state(0, 4470.0 - 150.0 * t, 0.0, fe + 150.0, math.pi),
+                  state(1, -2000.0 + 100.0 * t, 4000.0, 900.0, 0.0),
+                  state(2, 2000.0 - 100.0 * t, 4000.0, 900.0, math.pi),
+                  state(3, 735.0 + 11000.0 + 100.0 * t, 0.0, 900.0, 0.0)]
+        for ident, outcome, _ in judge.update(float(t), states, decision=(t % 10 == 0)):
+            decided[ident] = (outcome, t)
+    assert decided[0] == ("success", 10)   # along distance 1500 m before the threshold
+    assert decided[1] == ("loss_of_separation", 18) and decided[2] == ("loss_of_separation", 18)
+    assert decided[3] == ("off_track", 11)   # 11000 m + 100 m/s past 12 km
+    assert judge.done()
+    rows = {r["aircraft"]: r for r in judge.rows()}
+    assert rows[0]["steps"] == 2 and rows[0]["time_s"] == 10.0
+    assert rows[1]["closest_approach_m"] < 500.0
+
+
+def test_scripted_traffic_causes_loss_of_separation_but_is_not_judged(kbtp):
+    sc = episode.Scenario("t", [episode.AircraftSpec(0), episode.AircraftSpec(9, role=episode.SCRIPTED)])
+    judge = episode.EpisodeJudge(kbtp, sc, max_time=50.0)
+    out = judge.update(0.0, [state(0, 0.0, 5000.0, 900.0, 0.0), state(9, 300.0, 5000.0, 900.0, math.pi)])
+    assert out == [(0, "loss_of_separation", "300 m from aircraft 9")]
+    assert [r["aircraft"] for r in judge.rows()] == [0]
+
+
+def test_timeout(kbtp):
+    judge = episode.EpisodeJudge(kbtp, episode.Scenario("t", [episode.AircraftSpec(0)]), max_time=30.0)
+    for t in range(0, 31):
+        out = judge.update(float(t), [state(0, -6000.0, 5000.0, 900.0, 0.0)])
+    assert out == [(0, "timeout", "30 s without landing")]
+
+
+def test_scenario_files(tmp_path):
+    good = tmp_path / "s.yaml"
+    good.write_text("name: pair\nwind: [3, 0, 0]\naircraft:\n"
+                    "  - {id: 0, position: [9000, 0, 835], heading_deg: 180, runway: '26', entry: E}\n"
+                    "  - {id: 4, role: scripted, script_file: x.txt}\n")
+    sc = episode.load_scenario(str(good))
+    assert sc.name == "pair" and sc.wind == (3.0, 0.0, 0.0)
+    assert sc.aircraft[0].heading == pytest.approx(math.pi) and sc.aircraft[1].role == episode.SCRIPTED
+    bad = tmp_path / "b.yaml"
+    bad.write_text("aircraft:\n  - {role: autonomous}\n")
+    with pytest.raises(ValueError, match=r"aircraft\[0\]: missing or unknown 'id'"):
+        episode.load_scenario(str(bad))
+    bad.write_text("aircraft: [")
+    with pytest.raises(ValueError, match="not valid YAML"):
+        episode.load_scenario(str(bad))
