@@ -18,6 +18,9 @@
   <arg name="compass" default="false" doc="random scenarios spawn at the 8 compass directions only"/>
   <arg name="max_episode_s" default="1200.0" doc="timeout per episode [sim s]"/>
   <arg name="decision_deadline" default="10.0" doc="wall seconds the simulator waits for each planner"/>
+  <!-- Lockstep: the planner waits for the intent service as long as the simulator waits for the planner,
+       so machine load never turns p_theta uniform (fallback only when the service is gone or refuses). -->
+  <arg name="intent_deadline_ms" default="$(eval 1000.0 * decision_deadline)" doc="longest wait for one intent call [ms]"/>
   <arg name="intent" default="true" doc="start the intent service (false: planners fall back to uniform p_theta)"/>
   <arg name="viz" default="false" doc="open rviz"/>
   <arg name="required" default="true" doc="the launch ends when the episode manager is done"/>
@@ -25,6 +28,7 @@
   <include file="$(find sorts)/launch/flight_sim.launch">
     <arg name="clock_mode" value="lockstep"/>
     <arg name="decision_deadline" value="$(arg decision_deadline)"/>
+    <arg name="wait_for_judge" value="true"/>
   </include>
 
   <!-- Not required: should the service die, planners go on with uniform p_theta and count fallbacks. -->
@@ -38,6 +42,7 @@
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
+    <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
   </include>
   <include if="$(eval agents > 1)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="1"/>
@@ -45,6 +50,7 @@
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
+    <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
   </include>
   <include if="$(eval agents > 2)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="2"/>
@@ -52,6 +58,7 @@
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
+    <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
   </include>
   <include if="$(eval agents > 3)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="3"/>
@@ -59,6 +66,7 @@
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
+    <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
   </include>
   <include if="$(eval agents > 4)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="4"/>
@@ -66,6 +74,7 @@
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
+    <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
   </include>
   <include if="$(eval agents > 5)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="5"/>
@@ -73,6 +82,7 @@
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
+    <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
   </include>
   <include if="$(eval agents > 6)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="6"/>
@@ -80,6 +90,7 @@
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
+    <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
   </include>
   <include if="$(eval agents > 7)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="7"/>
@@ -87,6 +98,7 @@
     <arg name="budget" value="$(arg budget)"/>
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
+    <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
   </include>
 
   <node pkg="sorts" type="episode_manager" name="episode_manager" output="screen" required="$(arg required)">

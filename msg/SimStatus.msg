@@ -5,3 +5,5 @@ float64 real_time_factor     # sim seconds per wall second since the start (or l
 uint32 decisions             # decision pictures published so far
 int32[] aircraft_ids         # autonomous aircraft ...
 uint32[] deadline_misses     # ... and how often each missed the lockstep decision deadline
+uint32[] late_answers        # ... and how many of its answers came too late and were refused (lockstep)
+uint32 judge_misses          # lockstep with ~wait_for_judge: pictures the judge did not confirm in time

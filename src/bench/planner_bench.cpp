@@ -4,7 +4,7 @@
 //   {"config": {...}, "situations": [{"name", "agents", "sims_per_s_standin",
 //    "leaves_per_s_standin", "latency_ms_median", "latency_ms_p95", ...,
 //    "decision_ms_median_50_searches_service", "decision_ms_p95_50_searches_service",
-//    "searches_in_1s_service"}], "service": {...}}
+//    "decision_ms_median_1000_searches_service", "searches_in_1s_service"}], "service": {...}}
 // The *_service figures come from the deployed configuration: the real
 // evaluators (cost map, reference paths) and the intent service
 // /intent/query through the node's client (sorts::ServiceIntentModel). The
@@ -142,7 +142,8 @@ bool wait_until(F ready, double seconds) {
 
 struct ServiceFigures {
   bool measured = false;
-  double median_ms = 0.0, p95_ms = 0.0, searches_1s = 0.0;
+  double median_ms = 0.0, p95_ms = 0.0, median_1000_ms = 0.0, searches_1s = 0.0;
+  double calls_per_1000 = 0.0, call_ms_mean = 0.0, nodes_per_call = 0.0;  // of the 1000-search decisions
   long fallbacks = 0;
 };
 
@@ -174,6 +175,7 @@ int main(int argc, char** argv) {
   // The figures: decisions of 50 searches (the paper code's budget),
   // 20 of them, each with a cold intent cache; and searches in a 1 s budget.
   int service_searches = 20, service_iterations = 50;
+  const int service_searches_1000 = 5;  // decisions of 1000 searches (about a second each before #13)
   double service_wait_s = 60.0;
   bool use_service = true;
   std::string intent_command = "rosrun sorts intent_service";
@@ -346,6 +348,26 @@ int main(int argc, char** argv) {
           service->begin_decision();
           lat.push_back(sp.plan(s).latency_ms);
         }
+        // The self-play budget: decisions of 1000 searches, cold cache.
+        sorts::PlannerConfig s1000 = c;
+        s1000.max_iterations = 1000;
+        sorts::MctsPlanner p1000(s1000, library, airport, real_value, real_reference, *service);
+        std::vector<double> lat1000;
+        const sorts::IntentClientStats before = service->stats();
+        for (int k = 0; k < service_searches_1000; ++k) {
+          sorts::Situation s = n.situation;
+          s.time = 10.0 * k;
+          service->clear_cache();
+          service->begin_decision();
+          lat1000.push_back(p1000.plan(s).latency_ms);
+        }
+        f.median_1000_ms = percentile(lat1000, 0.5);
+        const sorts::IntentClientStats& after = service->stats();
+        const long calls_1000 = after.calls - before.calls;
+        f.calls_per_1000 = static_cast<double>(calls_1000) / service_searches_1000;
+        f.call_ms_mean = calls_1000 > 0 ? (after.call_ms_total - before.call_ms_total) / calls_1000 : 0.0;
+        f.nodes_per_call = calls_1000 > 0 ? static_cast<double>(after.nodes_queried - before.nodes_queried) / calls_1000
+                                          : 0.0;
         // Simulations in a 1 s anytime budget: the median of three searches.
         sorts::PlannerConfig s1 = c;
         s1.max_iterations = 0;
@@ -365,6 +387,10 @@ int main(int argc, char** argv) {
       }
       js << ", \"decision_ms_median_50_searches_service\": " << json_number_or_null(f.measured, f.median_ms)
          << ", \"decision_ms_p95_50_searches_service\": " << json_number_or_null(f.measured, f.p95_ms)
+         << ", \"decision_ms_median_1000_searches_service\": " << json_number_or_null(f.measured, f.median_1000_ms)
+         << ", \"intent_calls_per_1000_searches_service\": " << json_number_or_null(f.measured, f.calls_per_1000)
+         << ", \"intent_call_ms_mean_service\": " << json_number_or_null(f.measured, f.call_ms_mean)
+         << ", \"intent_nodes_per_call_service\": " << json_number_or_null(f.measured, f.nodes_per_call)
          << ", \"searches_in_1s_service\": " << json_number_or_null(f.measured, f.searches_1s)
          << ", \"service_fallback_decisions\": " << json_number_or_null(f.measured, f.fallbacks) << "}";
       first = false;

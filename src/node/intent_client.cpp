@@ -135,6 +135,7 @@ void ServiceIntentModel::predict(const IntentBatch& batch, Eigen::Ref<PrimitiveR
     node.wind[0] = static_cast<float>(batch.wind.x());
     node.wind[1] = static_cast<float>(batch.wind.y());
   }
+  const auto call_start = std::chrono::steady_clock::now();
   const uint64_t ticket = ++ticket_;
   request_ready_ = true;
   busy_ = true;
@@ -169,6 +170,8 @@ void ServiceIntentModel::predict(const IntentBatch& batch, Eigen::Ref<PrimitiveR
   }
   ++stats_.calls;
   stats_.nodes_queried += static_cast<long>(miss_nodes_.size());
+  stats_.call_ms_total +=
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - call_start).count();
   if (cache_used_ + static_cast<int>(miss_nodes_.size()) > config_.cache_capacity) {
     // Whole-generation eviction: cheap, and the planner's queries are mostly
     // about the current picture anyway.

@@ -44,6 +44,7 @@ struct IntentClientStats {
   long cache_hits = 0;
   long fallback_calls = 0;      // predict() calls answered (partly) uniform
   long fallback_decisions = 0;  // decisions with at least one fallback
+  double call_ms_total = 0.0;   // wall time of the answered calls, request to answer
   std::string last_error;       // why the last fallback happened
 };
 

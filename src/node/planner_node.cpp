@@ -272,6 +272,9 @@ class PlannerNode {
 
   void on_traffic(const sorts::Traffic::ConstPtr& msg) {
     const double t = msg->header.stamp.toSec();
+    // Time went backwards: the simulator was reset, a new episode begins.
+    if (last_picture_time_ >= 0.0 && t < last_picture_time_) start_episode();
+    last_picture_time_ = t;
     for (const sorts::AircraftState& a : msg->aircraft) {
       if (!finite_state(a)) continue;
       Track& tr = tracks_[a.id];
@@ -297,6 +300,15 @@ class PlannerNode {
                : std::next(it);
     }
     if (msg->decision) decide(*msg);
+  }
+
+  // A new episode plans as a freshly started node would: no tree to reuse,
+  // no cached intent answers, so that a re-run episode repeats exactly
+  // whatever the planner did before it (the search's seed restarts with
+  // every decision anyway).
+  void start_episode() {
+    intent_->clear_cache();
+    rebuild_planners();
   }
 
   // The episode manager sets ~runway and ~entry before each episode; a
@@ -474,6 +486,7 @@ class PlannerNode {
   bool ego_absent_ = false;
   Eigen::Vector2d wind_ = Eigen::Vector2d::Zero();
   double track_timeout_s_ = 5.0;
+  double last_picture_time_ = -1.0;
   int history_keep_ = 13;
   double history_dt_ = 1.0;
   bool tree_markers_ = false;

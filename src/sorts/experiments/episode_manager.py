@@ -5,8 +5,11 @@ episode index, or a scenario YAML), tells each planner its goal (rosparams
 <planner_ns>/runway and <planner_ns>/entry, with planner_ns =
 ~planner_namespace % aircraft id, default /planner_<id>/sorts_planner, which
 the planner node re-reads at every decision), resets the simulator with the scenario's
-wind, spawns the aircraft, judges every traffic picture, removes aircraft
-that landed or failed, and when all are decided writes the episode's rows,
+wind and time held at 0, spawns the aircraft, releases the clock, judges every
+traffic picture, removes aircraft that landed or failed and confirms the
+picture on /flight_sim/judged (in lockstep with ~wait_for_judge the simulator
+waits for that, so removals take effect at a defined picture), freezes the
+simulator again once all are decided, and writes the episode's rows,
 tracks (CSV), LCM log and PNG, and updates metrics.json. A progress line per
 episode goes to the console. Re-running with the same arguments and out
 folder continues where a run stopped.
@@ -20,6 +23,8 @@ import time
 import numpy as np
 import rospy
 from geometry_msgs.msg import Point
+from std_msgs.msg import Time
+from std_srvs.srv import Trigger
 
 from sorts.maps import airport as airport_model
 from sorts.experiments import episode, results
@@ -73,7 +78,8 @@ class EpisodeManager:
         rospy.Subscriber("/planner_decision", PlannerDecision, self.on_decision, queue_size=100)
         rospy.Subscriber("/aircraft_command", AircraftCommand, self.on_command, queue_size=100)
         self.events = rospy.Publisher("/sorts/events", Event, queue_size=100)
-        for name in ("/flight_sim/reset", "/flight_sim/spawn", "/flight_sim/remove"):
+        self.judged = rospy.Publisher("/flight_sim/judged", Time, queue_size=1000)
+        for name in ("/flight_sim/reset", "/flight_sim/spawn", "/flight_sim/remove", "/flight_sim/release"):
             rospy.wait_for_service(name, timeout=60.0)
         # Episodes must not start before the planners and their intent model
         # are up, or the first decisions would differ from run to run.
@@ -83,6 +89,7 @@ class EpisodeManager:
         self.reset = rospy.ServiceProxy("/flight_sim/reset", ResetSimulation)
         self.spawn = rospy.ServiceProxy("/flight_sim/spawn", SpawnAircraft)
         self.remove = rospy.ServiceProxy("/flight_sim/remove", RemoveAircraft)
+        self.release = rospy.ServiceProxy("/flight_sim/release", Trigger)
 
     @staticmethod
     def wait_for_planners(count, timeout=120.0):
@@ -140,7 +147,7 @@ class EpisodeManager:
             rospy.set_param(ns + "/entry", spec.entry)
         self.latencies.clear()
         self.fallbacks.clear()
-        reply = self.reset(wind=list(sc.wind), gust_std=0.0, seed=episode.episode_seed(self.seed, index))
+        reply = self.reset(wind=list(sc.wind), gust_std=0.0, seed=episode.episode_seed(self.seed, index), hold=True)
         if not reply.ok:
             raise RuntimeError("simulator reset refused: %s" % reply.message)
         while not self.pictures.empty():  # pictures of the previous episode
@@ -154,6 +161,9 @@ class EpisodeManager:
                 raise RuntimeError("cannot spawn aircraft %d: %s" % (spec.id, reply.message))
             self.event(0.0, "spawn", spec.id, "%s -> runway %s via %s" % (
                 {0: "autonomous", 1: "scripted", 2: "human"}[spec.role], spec.runway, spec.entry))
+        reply = self.release()  # every aircraft starts at t = 0, whatever the spawns took
+        if not reply.success:
+            raise RuntimeError("simulator release refused: %s" % reply.message)
 
         judge = episode.EpisodeJudge(self.airport, sc, self.separation, self.max_episode)
         wall_start = time.monotonic()
@@ -176,6 +186,14 @@ class EpisodeManager:
             for ident, outcome, detail in judge.update(t, states, pic.decision):
                 self.event(t, outcome, ident, detail)
                 self.remove(id=ident)
+            if not judge.done():
+                self.judged.publish(Time(data=pic.header.stamp))
+        # Freeze the simulator while the results are written (the next episode resets it anyway).
+        try:
+            if not rospy.is_shutdown():
+                self.reset(wind=[], gust_std=0.0, seed=0, hold=True)
+        except (rospy.ServiceException, rospy.ROSInterruptException) as e:
+            rospy.logwarn("episode %d: could not hold the simulator after the episode: %s", index, e)
         if rospy.is_shutdown():
             self.log.close()
             self.log = None

@@ -16,8 +16,12 @@ most of the mass. T is the temperature in metres (default
 from every predicted future get almost nothing; ~25 m is about the RMS gap
 between neighbouring airspeeds or 2-degree banks over 20 s.
 
-The RMS (not mean) distance lets the whole batch be done with one batched
-matrix product: |P - Q|^2 = |P|^2 + |Q|^2 - 2 P.Q.
+The RMS (not mean) distance lets the whole batch be done with one matrix
+product: |P - Q|^2 = |P|^2 + |Q|^2 - 2 P.Q. It is computed in the aircraft's
+body frame (origin "now", x along its ground-track heading): there the
+library is one fixed (A, S x 3) matrix, so only the K futures of each node are
+rotated, not the 252 primitives; rotations keep distances, so the result is
+the map-frame comparison's.
 """
 
 import torch
@@ -45,6 +49,9 @@ class PrimitiveScorer:
         m[torch.arange(self.samples), lo + 1] += frac
         self.interp = m
         self.horizon = horizon
+        flat = self.body.reshape(self.num_primitives, -1)                            # (A, S x 3)
+        self.body_flat_t = flat.t().contiguous()                                      # (S x 3, A)
+        self.body_sq = flat.pow(2).sum(dim=1)                                         # (A,)
 
     def place(self, origin, heading):
         """All primitives from poses: (B, A, S, 3) map frame (what place_all gives)."""
@@ -60,13 +67,14 @@ class PrimitiveScorer:
         heading = heading.to(torch.float32)
         b, k = futures.shape[:2]
         rel = futures - origin.view(b, 1, 1, 3)
-        full = torch.cat((rel.new_zeros((b, k, 1, 3)), rel), dim=2)                  # t = 0 is now
-        q = torch.einsum("sh,bkhd->bksd", self.interp, full)                          # (B, K, S, 3)
-        p = self.place(origin.new_zeros((b, 3)), heading)                             # (B, A, S, 3), relative
-        pf, qf = p.reshape(b, self.num_primitives, -1), q.reshape(b, k, -1)
-        d2 = (pf.pow(2).sum(-1, keepdim=True) + qf.pow(2).sum(-1).unsqueeze(1)
-              - 2.0 * torch.bmm(pf, qf.transpose(1, 2))) / self.samples
-        return d2.clamp(min=0.0).sqrt()
+        # Into the body frame: rotate by -heading about z.
+        c, s = torch.cos(heading).view(b, 1, 1), torch.sin(heading).view(b, 1, 1)
+        body = torch.stack((c * rel[..., 0] + s * rel[..., 1], -s * rel[..., 0] + c * rel[..., 1], rel[..., 2]), dim=-1)
+        full = torch.cat((body.new_zeros((b, k, 1, 3)), body), dim=2)                # t = 0 is now
+        q = torch.einsum("sh,bkhd->bksd", self.interp, full).reshape(b * k, -1)       # (B K, S x 3)
+        d2 = (self.body_sq.view(1, -1) + q.pow(2).sum(dim=1, keepdim=True)
+              - 2.0 * (q @ self.body_flat_t)) / self.samples                          # (B K, A)
+        return d2.clamp(min=0.0).sqrt().view(b, k, self.num_primitives).transpose(1, 2)
 
     def probabilities(self, futures, origin, heading):
         """p_theta (B, A): every row non-negative, summing to 1."""

@@ -49,6 +49,20 @@ class ModelConfig:
         return cls(**d)
 
 
+def normal_noise(shape, generator=None, dtype=torch.float32):
+    """Standard normal draws of shape (B, ...). ``generator``: None, one
+    torch.Generator for the whole batch, or a list of B generators, one per
+    row, so that a row's draws do not depend on the rows beside it (the
+    intent service seeds each tree node by its content)."""
+    if isinstance(generator, (list, tuple)):
+        if len(generator) != shape[0]:
+            raise ValueError("%d generators for a batch of %d" % (len(generator), shape[0]))
+        if not generator:
+            return torch.zeros(shape, dtype=dtype)
+        return torch.stack([torch.randn(shape[1:], generator=g, dtype=dtype) for g in generator])
+    return torch.randn(shape, generator=generator, dtype=dtype)
+
+
 def _mlp(sizes, last_activation=False):
     layers = []
     for i in range(len(sizes) - 1):
@@ -98,7 +112,7 @@ class SocialIntentCVAE(nn.Module):
         """K futures per sample from the prior: (B, K, horizon, 3), ego frame [m]."""
         c = self.condition(enc)
         mu, logvar = self._prior(c)
-        eps = torch.randn((c.shape[0], num_samples, self.cfg.latent), generator=generator, dtype=c.dtype)
+        eps = normal_noise((c.shape[0], num_samples, self.cfg.latent), generator, c.dtype)
         z = mu.unsqueeze(1) + eps * torch.exp(0.5 * logvar).unsqueeze(1)
         return self.decode(c, z, enc)
 

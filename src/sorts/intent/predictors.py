@@ -10,6 +10,11 @@ The interface the service, the evaluation and p_theta use is small:
         def predict(self, raw, num_samples, generator=None):
             ...                           # RawBatch -> (B, K, horizon, 3) map frame [m]
 
+``generator`` is None, a torch.Generator, or a list of one generator per
+batch row: the service passes one per tree node, seeded by the node's content,
+so that a node's futures do not depend on what else is in its batch (draw with
+``model.normal_noise(shape, generator)``, which takes all three).
+
 ``make_predictor("module.path:ClassName", options)`` loads a user's class;
 ``learned`` (the trained SocialIntentCVAE) and ``constant_velocity`` are the
 built-in names.

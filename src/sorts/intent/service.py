@@ -7,11 +7,15 @@ checks every node, turns them into one RawBatch (the mover as ego, its
 ``k`` nearest other aircraft at "now" as neighbours, every history fitted to
 the predictor's t_obs: latest samples kept, short ones padded by repeating
 the oldest), runs the predictor once on the whole batch and scores the
-primitives (``action_probs``). A malformed node refuses the whole request
+primitives (``action_probs``). Each node's random draws come from a generator
+seeded by the node's own content (``node_seed``), so a node gets the same
+p_theta whatever its batch neighbours, the planner's cache or the order of
+requests. A malformed node refuses the whole request
 (ok = False and a message naming the node and the problem); nothing is
 evaluated then.
 """
 
+import hashlib
 import math
 
 import numpy as np
@@ -56,6 +60,19 @@ def _node_arrays(i, node):
     if wind.size != 2 or not np.isfinite(wind).all():
         raise RequestError("node %d: wind must be 2 finite numbers, got %s" % (i, wind.tolist()))
     return pos.reshape(a, t, 3), g.astype(np.int64), wind
+
+
+def node_seed(seed, node):
+    """A 63-bit seed from the service's seed and everything a node says (its
+    tracks as the float32 the message carries, the mover, goals, wind)."""
+    h = hashlib.blake2b(digest_size=8)
+    h.update(int(seed).to_bytes(8, "little", signed=True))
+    h.update(np.asarray(node.positions, dtype=np.float32).tobytes())
+    h.update(np.array([node.ego_index, node.num_agents, node.num_steps], dtype=np.int64).tobytes())
+    g = node.goals if isinstance(node.goals, bytes) else np.asarray(node.goals, dtype=np.int8).tobytes()
+    h.update(g)
+    h.update(np.asarray(node.wind, dtype=np.float32).tobytes())
+    return int.from_bytes(h.digest(), "little") & 0x7FFF_FFFF_FFFF_FFFF
 
 
 def _fit(history, length):
@@ -110,10 +127,10 @@ class IntentService:
         if len(nodes) > self.max_nodes:
             raise RequestError("%d nodes in one request, at most %d" % (len(nodes), self.max_nodes))
         raw = nodes_to_batch(nodes, self.predictor.history_length, self.predictor.neighbours)
-        # A fixed seed per call: the same request always gets the same answer
-        # (the planner's decisions stay reproducible).
-        gen = torch.Generator().manual_seed(self.seed)
-        futures = self.predictor.predict(raw, self.samples, gen)
+        # One generator per node, seeded by its content: the same node always
+        # gets the same answer, alone or in any batch (decisions repeat exactly).
+        gens = [torch.Generator().manual_seed(node_seed(self.seed, node)) for node in nodes]
+        futures = self.predictor.predict(raw, self.samples, gens)
         heading = frames.heading_of(raw.ego)
         p = self.scorer.probabilities(futures, raw.ego[:, -1, :], heading)
         p = p.numpy().astype(np.float32)

@@ -9,27 +9,44 @@ Publishes (sim time stamps)
 Subscribes
   /aircraft_command    sorts/AircraftCommand (primitive or set-points)
   /teleop/joy          sensor_msgs/Joy, set-points for aircraft with the human role
+  /flight_sim/judged   std_msgs/Time: the judge (episode manager) is done with
+                       the picture of that stamp (lockstep with ~wait_for_judge)
 Services
-  /flight_sim/spawn, /flight_sim/remove, /flight_sim/reset
+  /flight_sim/spawn, /flight_sim/remove, /flight_sim/reset (hold: time stays at
+  0 until /flight_sim/release, std_srvs/Trigger)
 
 Clock modes (~clock_mode): `realtime` paces sim time to the wall clock times
 ~real_time_factor; `lockstep` runs as fast as it can and, at every decision
 picture, waits until each autonomous aircraft has answered (or
 ~decision_deadline wall seconds pass: the aircraft keeps its last command and
 the miss is counted).
+
+Lockstep is deterministic: nothing depends on wall-clock timing or load.
+A command is applied only at the step of the decision picture it answers
+(its decision_stamp), before time moves on; an answer that comes after the
+simulator stopped waiting for it is refused and counted (late_answers),
+never applied late. With ~wait_for_judge every picture also waits for the
+judge's /flight_sim/judged, so the judge's removals take effect before the
+next step and no picture is outrun. A held reset keeps time at 0 while an
+episode's aircraft are spawned; /flight_sim/release starts the clock with a
+decision picture at t = 0 (the decision schedule restarts with each reset).
 """
 
 import math
 import os
 import threading
 import time
+import xmlrpc.client
 
 import numpy as np
+import rosgraph
 import rospy
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Joy
+from std_msgs.msg import Time
+from std_srvs.srv import Trigger, TriggerResponse
 
 from sorts.maps import airport as airport_model
 from sorts.maps import primitives
@@ -95,6 +112,8 @@ class FlightSimNode:
         self.max_sim_time = float(rospy.get_param("~max_sim_time", 0.0))   # 0: forever
         # Lockstep runs should not start before their planners listen.
         self.wait_for_subscribers = int(rospy.get_param("~wait_for_subscribers", 0))
+        # Lockstep: every picture waits for the judge's /flight_sim/judged.
+        self.wait_for_judge = bool(rospy.get_param("~wait_for_judge", False))
         if self.mode not in ("realtime", "lockstep"):
             raise ValueError("~clock_mode must be 'realtime' or 'lockstep', not %r" % self.mode)
         if not (self.rate > 0 and self.decision_period > 0 and self.real_time_factor > 0):
@@ -108,23 +127,36 @@ class FlightSimNode:
                                        track_ground_path=bool(rospy.get_param("~track_ground_path", True)))
         self.lock = threading.RLock()
         self.answered = set()
-        self.answer_event = threading.Event()
-        self.pending_stamp = None
+        self.answer_event = threading.Event()   # an answer, a judgement or a reset came in
+        self.pending_stamp = None                # the decision picture answers are for
+        self.accepting = False                   # lockstep: still waiting for answers to it
+        self.judged_stamp = None                 # the last picture the judge is done with
+        self.epoch = 0                           # counts resets: a wait or a step loop ends with its episode
+        # A held reset: no steps, no pictures until release. With a judge the
+        # simulator starts held: the episode manager resets and releases it.
+        self.held = self.mode == "lockstep" and self.wait_for_judge
+        self.picture = 0                         # pictures since the last reset (decision schedule)
         self.misses = {}
+        self.late = {}
+        self.judge_misses = 0
         self.decisions = 0
         self.wall_start = time.monotonic()
         self.sim_start = 0.0
 
-        self.traffic_pub = rospy.Publisher("/traffic", Traffic, queue_size=10)
+        # Pictures are never dropped: lockstep paces them (answers, judge), and
+        # the queue is long enough for realtime bursts too.
+        self.traffic_pub = rospy.Publisher("/traffic", Traffic, queue_size=1000)
         self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
         self.status_pub = rospy.Publisher("/flight_sim/status", SimStatus, queue_size=10)
         self.events_pub = rospy.Publisher("/sorts/events", Event, queue_size=100)
         self.tf = tf2_ros.TransformBroadcaster() if self.publish_tf else None
         rospy.Subscriber("/aircraft_command", AircraftCommand, self.on_command, queue_size=100)
         rospy.Subscriber("/teleop/joy", Joy, self.on_joy, queue_size=10)
+        rospy.Subscriber("/flight_sim/judged", Time, self.on_judged, queue_size=1000)
         rospy.Service("/flight_sim/spawn", SpawnAircraft, self.on_spawn)
         rospy.Service("/flight_sim/remove", RemoveAircraft, self.on_remove)
         rospy.Service("/flight_sim/reset", ResetSimulation, self.on_reset)
+        rospy.Service("/flight_sim/release", Trigger, self.on_release)
         for spec in rospy.get_param("~aircraft", []):
             self.spawn_from_param(spec)
 
@@ -155,6 +187,7 @@ class FlightSimNode:
             self.sim.spawn(aircraft_id, role, position, heading, airspeed, script, offset)
             if role == simulator.AUTONOMOUS:
                 self.misses.setdefault(aircraft_id, 0)
+                self.late.setdefault(aircraft_id, 0)
         rospy.loginfo("flight_sim: spawned %s aircraft %d", simulator.ROLE_NAMES[role], aircraft_id)
         self.event("spawn", aircraft_id, simulator.ROLE_NAMES[role])
 
@@ -174,6 +207,7 @@ class FlightSimNode:
             except ValueError as e:
                 return RemoveAircraftResponse(False, str(e))
             self.misses.pop(req.id, None)
+            self.late.pop(req.id, None)
         rospy.loginfo("flight_sim: removed aircraft %d", req.id)
         self.event("removed", req.id, "by request")
         return RemoveAircraftResponse(True, "")
@@ -187,15 +221,90 @@ class FlightSimNode:
         with self.lock:
             self.sim.reset(wind)
             self.misses.clear()
+            self.late.clear()
+            self.judge_misses = 0
             self.decisions = 0
-            self.wall_start, self.sim_start = time.monotonic(), 0.0
-        rospy.loginfo("flight_sim: reset")
+            self._restart_schedule()
+            self.held = bool(req.hold)
+            self.epoch += 1
+            self.answer_event.set()  # a wait for the old episode's picture ends now
+        rospy.loginfo("flight_sim: reset%s", " (held until /flight_sim/release)" if req.hold else "")
         self.event("reset", -1, "")
         return ResetSimulationResponse(True, "")
+
+    def on_release(self, _req):
+        with self.lock:
+            if not self.held:
+                return TriggerResponse(True, "not held")
+        if self.mode == "lockstep":
+            missing = self.wait_for_participants()
+            if missing:
+                rospy.logwarn("flight_sim: released although %s %s not connected after %.0f s; their first "
+                              "answers may be lost", ", ".join(missing), "is" if len(missing) == 1 else "are",
+                              self.deadline)
+        with self.lock:
+            self._restart_schedule()
+            self.held = False
+            count = len(self.sim.aircraft)
+            self.answer_event.set()
+        rospy.loginfo("flight_sim: released with %d aircraft", count)
+        return TriggerResponse(True, "released with %d aircraft" % count)
+
+    def wait_for_participants(self):
+        """Lockstep: wait (up to ~decision_deadline) until every node that
+        answers pictures (publishers of /aircraft_command, and of
+        /flight_sim/judged with ~wait_for_judge) is connected both ways: it
+        receives /traffic and we receive its answers. A node registered with
+        the master may not be connected yet, and a picture or an answer sent
+        before then is lost. Returns the nodes still missing."""
+        me = rospy.get_name()
+        master = rosgraph.Master(me)
+        own = xmlrpc.client.ServerProxy(rospy.get_node_uri())
+        inputs = {"/aircraft_command": True, "/flight_sim/judged": self.wait_for_judge}
+        deadline = time.monotonic() + self.deadline
+        while not rospy.is_shutdown():
+            try:
+                publishers = dict(master.getSystemState()[0])
+                _, _, bus = own.getBusInfo(me)
+                missing = []
+                for topic, needed in inputs.items():
+                    if not needed:
+                        continue
+                    for node in publishers.get(topic, []):
+                        if node == me:
+                            continue
+                        uri = master.lookupNode(node)
+                        gets_pictures = any(b[4] == "/traffic" and b[2] == "o" and b[1] == node for b in bus)
+                        we_hear_it = any(b[4] == topic and b[2] == "i" and b[1] == uri for b in bus)
+                        if not (gets_pictures and we_hear_it) and node not in missing:
+                            missing.append(node)
+            except (OSError, rosgraph.MasterException, xmlrpc.client.Error) as e:
+                missing = ["(cannot ask the master: %s)" % e]
+            if not missing or time.monotonic() >= deadline:
+                return missing
+            time.sleep(0.02)
+        return []
+
+    def _restart_schedule(self):
+        """The decision schedule starts again: the next picture is a decision picture."""
+        self.picture = 0
+        self.pending_stamp = self.judged_stamp = None
+        self.accepting = False
+        self.answered = set()
+        self.wall_start, self.sim_start = time.monotonic(), self.sim.time
 
     # ---- commands ------------------------------------------------------------
     def on_command(self, msg):
         with self.lock:
+            if self.mode == "lockstep" and msg.mode == AircraftCommand.MODE_PRIMITIVE and not (
+                    self.accepting and msg.decision_stamp == self.pending_stamp):
+                # Applied late, it would act at a step that depends on timing.
+                if msg.aircraft_id in self.late:
+                    self.late[msg.aircraft_id] += 1
+                rospy.logwarn_throttle(2.0, "flight_sim: refused a late answer from aircraft %d (for the picture at "
+                                            "%.1f s; now %.1f s)" % (msg.aircraft_id, msg.decision_stamp.to_sec(),
+                                                                     self.sim.time))
+                return
             if msg.mode == AircraftCommand.MODE_PRIMITIVE:
                 ok, reason = self.sim.command_primitive(msg.aircraft_id, msg.primitive_id)
             elif msg.mode == AircraftCommand.MODE_SETPOINTS:
@@ -209,6 +318,11 @@ class FlightSimNode:
             if self.pending_stamp is not None and msg.decision_stamp == self.pending_stamp:
                 self.answered.add(msg.aircraft_id)
                 self.answer_event.set()
+
+    def on_judged(self, msg):
+        with self.lock:
+            self.judged_stamp = msg.data
+            self.answer_event.set()
 
     def on_joy(self, msg):
         """Axes: 0 bank (+-30 deg, left positive), 1 vertical rate (+-1000 ft/min),
@@ -226,8 +340,12 @@ class FlightSimNode:
         self.events_pub.publish(msg)
 
     # ---- the loop ------------------------------------------------------------
-    def publish(self, decision):
+    def publish(self, decision, epoch=None):
+        """One traffic picture (and TF, status); None when a reset of another
+        episode than `epoch` came in first (nothing is published then)."""
         with self.lock:
+            if epoch is not None and (epoch != self.epoch or self.held):
+                return None
             stamp = rospy.Time.from_sec(self.sim.time)
             states = self.sim.states()
             for t, ident, text in self.sim.events:
@@ -237,10 +355,12 @@ class FlightSimNode:
             if decision:
                 self.pending_stamp = stamp
                 self.answered = set()
-                self.answer_event.clear()
+                self.accepting = True
                 self.decisions += 1
             # Copied under the lock: a removal may come in while we publish.
             misses = sorted(self.misses.items())
+            late = [self.late.get(i, 0) for i, _ in misses]
+            judge_misses = self.judge_misses
         traffic = Traffic()
         traffic.header.stamp, traffic.header.frame_id = stamp, self.airport.frame_id
         traffic.aircraft = [state_message(s, stamp, self.airport.frame_id) for s in states]
@@ -266,23 +386,38 @@ class FlightSimNode:
         status.decisions = self.decisions
         status.aircraft_ids = [i for i, _ in misses]
         status.deadline_misses = [n for _, n in misses]
+        status.late_answers = late
+        status.judge_misses = judge_misses
         self.status_pub.publish(status)
         return stamp
 
-    def wait_for_answers(self):
-        """Lockstep: block until every autonomous aircraft answered the pending
-        decision picture, or the wall-clock deadline passed."""
+    def wait_lockstep(self, stamp, decision, epoch):
+        """Lockstep: block until every autonomous aircraft answered the decision
+        picture (when it is one) and the judge is done with the picture (with
+        ~wait_for_judge), or ~decision_deadline wall seconds passed, or a reset
+        ended the episode. Answers that come later are refused (on_command)."""
         deadline = time.monotonic() + self.deadline
         while not rospy.is_shutdown():
             with self.lock:
-                waiting = [i for i in self.misses if i in self.sim.aircraft and i not in self.answered]
-                if not waiting:
+                if self.epoch != epoch:
+                    return
+                waiting = [i for i in self.misses if i in self.sim.aircraft and i not in self.answered] \
+                    if decision else []
+                unjudged = self.wait_for_judge and self.judged_stamp != stamp
+                if not waiting and not unjudged:
+                    self.accepting = False
                     return
                 if time.monotonic() >= deadline:
+                    self.accepting = False
                     for i in waiting:
                         self.misses[i] += 1
-                    rospy.logwarn_throttle(5.0, "flight_sim: no answer from aircraft %s within %.1f s; they keep "
-                                                "their last command" % (waiting, self.deadline))
+                    if waiting:
+                        rospy.logwarn_throttle(5.0, "flight_sim: no answer from aircraft %s within %.1f s; they keep "
+                                                    "their last command" % (waiting, self.deadline))
+                    if unjudged:
+                        self.judge_misses += 1
+                        rospy.logwarn_throttle(5.0, "flight_sim: the judge did not confirm the picture at %.1f s "
+                                                    "within %.1f s; going on" % (stamp.to_sec(), self.deadline))
                     return
                 self.answer_event.clear()
             self.answer_event.wait(0.01)
@@ -290,22 +425,33 @@ class FlightSimNode:
     def run(self):
         steps_per_picture = max(1, int(round(1.0 / (self.rate * self.sim.dt))))
         pictures_per_decision = max(1, int(round(self.decision_period * self.rate)))
-        picture = 0
         if self.wait_for_subscribers > 0:
             rospy.loginfo("flight_sim: waiting for %d subscribers of /traffic", self.wait_for_subscribers)
             while self.traffic_pub.get_num_connections() < self.wait_for_subscribers and not rospy.is_shutdown():
                 time.sleep(0.05)
             self.wall_start = time.monotonic()
-        rospy.loginfo("flight_sim: %s clock, %.0f Hz pictures, decisions every %.1f s, %d aircraft",
-                      self.mode, self.rate, self.decision_period, len(self.sim.aircraft))
+        rospy.loginfo("flight_sim: %s clock, %.0f Hz pictures, decisions every %.1f s, %d aircraft%s",
+                      self.mode, self.rate, self.decision_period, len(self.sim.aircraft),
+                      ", each picture judged" if self.wait_for_judge and self.mode == "lockstep" else "")
         while not rospy.is_shutdown():
-            decision = picture % pictures_per_decision == 0
-            self.publish(decision)
-            picture += 1
-            if decision and self.mode == "lockstep":
-                self.wait_for_answers()
+            with self.lock:
+                held, epoch = self.held, self.epoch
+                if not held:
+                    decision = self.picture % pictures_per_decision == 0
+                    self.picture += 1
+            if held:
+                self.answer_event.wait(0.01)
+                self.answer_event.clear()
+                continue
+            stamp = self.publish(decision, epoch)
+            if stamp is None:
+                continue
+            if self.mode == "lockstep" and (decision or self.wait_for_judge):
+                self.wait_lockstep(stamp, decision, epoch)
             for _ in range(steps_per_picture):
                 with self.lock:
+                    if self.epoch != epoch:  # reset while we waited or stepped: the new episode starts at 0
+                        break
                     self.sim.step()
                     now = self.sim.time
                 self.clock_pub.publish(Clock(clock=rospy.Time.from_sec(now)))

@@ -201,6 +201,24 @@ def test_batches_of_mixed_nodes_give_one_distribution_per_node(learned_service):
     np.testing.assert_array_equal(p, learned_service.probabilities(nodes))
 
 
+def test_a_node_gets_the_same_p_theta_whatever_its_batch_neighbours(learned_service):
+    # The latent draws are seeded by each node's content, not by its place in
+    # the batch: alone, first, last or between others, the same distribution.
+    final = straight((-3000.0, 0.0, 600.0), 0.0, 33.0, steps=12)
+    downwind = straight((-500.0, 1400.0, 685.0), math.pi, 45.0, steps=12)
+    crosswind = straight((2500.0, -900.0, 500.0), math.pi / 2, 40.0, steps=12)
+    node = make_node([final, downwind], ego=1, node_goals=[0, 0])
+    others = [make_node([crosswind, final], ego=0, node_goals=[1, 0]),
+              make_node([downwind], ego=0, node_goals=[0]),
+              make_node([final, crosswind, downwind], ego=2, node_goals=[0, 1, 0])]
+    alone = learned_service.probabilities([node])[0]
+    for batch, at in (([node] + others, 0), (others + [node], 3), (others[:1] + [node] + others[1:], 1)):
+        np.testing.assert_allclose(learned_service.probabilities(batch)[at], alone, rtol=0, atol=1e-6)
+    # A different node is a different draw: the seed is the content, not a constant.
+    assert service.node_seed(0, node) != service.node_seed(0, others[0])
+    assert service.node_seed(0, node) != service.node_seed(1, node)
+
+
 @pytest.mark.parametrize("change, message", [
     (dict(ego_index=3), "ego_index"),
     (dict(num_steps=1), "num_steps"),
