@@ -6,7 +6,7 @@ planner:
   c2: 5.0                         # weight of R (reference path), paper
   max_iterations: 1000            # simulations per decision (0: wall time only)
   max_wall_ms: 0.0                # anytime limit on the search (0: none)
-  batch_size: 16                  # new leaves per intent-model call (virtual loss)
+  batch_size: 64                  # new leaves per intent-model call (virtual loss); 16 before #13: 64 halves a decision
   horizon_s: 120.0                # tree depth limit: 6 primitives of 20 s per aircraft
   decision_interval_s: 10.0       # the caller flies a decision this long (paper: planHorizon 10 s)
   separation_horizontal_m: 500.0  # loss of separation below this (paper's metric)

@@ -3,7 +3,7 @@
 <launch>
   <arg name="predictor" default="learned"/>
   <arg name="checkpoint" default="$(find sorts)/config/intent_model.pt"/>
-  <arg name="threads" default="2"/>
+  <arg name="threads" default="1" doc="torch threads; 1: small batches gain nothing from a second, and its spinning takes a core from the planners"/>
   <arg name="samples" default="20"/>
   <arg name="temperature" default="25.0"/>
   <arg name="seed" default="0"/>

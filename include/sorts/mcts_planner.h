@@ -57,7 +57,7 @@ struct PlannerConfig {
   // Budget: stop at whichever comes first; 0 switches a limit off (not both).
   int max_iterations = 1000;  // simulations per decision
   double max_wall_ms = 0.0;   // anytime limit on the search's wall time
-  int batch_size = 16;        // leaves per IntentModel call (1: plain sequential MCTS)
+  int batch_size = 64;        // leaves per IntentModel call (1: plain sequential MCTS); 64 amortises a service call
   // Depth limit in sim time: nodes whose next move would start at or after
   // root time + horizon_s are leaves that keep returning their value.
   // 120 s = 6 primitives per agent: beyond two minutes other aircraft's

@@ -84,6 +84,9 @@ double mean_closest_distance(const ReferencePath& path, const SuccessorTrajector
 double mean_aligned_distance(const ReferencePath& path, const SuccessorTrajectories& successors, int row);
 void mean_closest_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out);
 void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out);
+// The same into `out` of exactly one entry per primitive (std::invalid_argument otherwise).
+void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectories& successors,
+                            Eigen::Ref<Eigen::ArrayXd> out);
 
 // All paths of a file, looked up by integer (kind, runway, direction):
 // names are resolved to the airport's indices once, at load time.

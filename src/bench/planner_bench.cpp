@@ -36,6 +36,7 @@
 #include "sorts/config_yaml.h"
 #include "intent_client.h"
 #include "sorts/mcts_planner.h"
+#include "sorts/planner_config_yaml.h"
 #include "sorts/models.h"
 #include "sorts/reference_path.h"
 #include "standin_models.h"
@@ -171,7 +172,7 @@ std::string json_string(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int iterations = 2000, batch = 16, decisions = 20;
+  int iterations = 2000, batch = 0, decisions = 20;  // batch 0: the deployed config/planner.yaml's
   // The figures: decisions of 50 searches (the paper code's budget),
   // 20 of them, each with a cold intent cache; and searches in a 1 s budget.
   int service_searches = 20, service_iterations = 50;
@@ -227,7 +228,9 @@ int main(int argc, char** argv) {
     }
     sorts::PlannerConfig config;
     config.max_iterations = iterations;
-    config.batch_size = batch;
+    // The batch size the nodes deploy (config/planner.yaml) unless --batch says otherwise.
+    config.batch_size = batch > 0 ? batch : sorts::load_planner_config(config_dir + "/planner.yaml").batch_size;
+    batch = config.batch_size;
 
     // The deployed evaluators for the service figures.
     const sorts::CostMap cost_map = sorts::CostMap::load(config_dir + "/cost_map.bin");

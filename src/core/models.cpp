@@ -57,11 +57,9 @@ void PathReferenceModel::distribution(const AgentKey& agent, const Pose& start, 
   }
   const ReferencePath& ref = paths_.path(path);
   const int n = static_cast<int>(succ.x.rows());
+  mean_aligned_distances(ref, succ, out.head(n));
   double d_min = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < n; ++i) {
-    out(i) = mean_aligned_distance(ref, succ, i);
-    d_min = std::min(d_min, out(i));
-  }
+  for (int i = 0; i < n; ++i) d_min = std::min(d_min, out(i));  // NaN rows do not set the minimum
   // exp(-(d - d_min) / T): the best primitive gets 1, nothing underflows for
   // the others that matter; normalised so p_r is a distribution.
   const double inv_t = 1.0 / temperature_;

@@ -79,20 +79,43 @@ double mean_closest(const ReferencePath& path, const Samples& traj) {
   return sum / n;
 }
 
+// ReferencePath::at(s) for a non-decreasing sequence of s: the vertex search
+// resumes at `vertex` (the last answer) instead of bisecting the whole path.
+// Same segment, same arithmetic, so the same point as at(s).
+Eigen::Vector3d at_forward(const ReferencePath& path, double s, int& vertex) {
+  const int m = path.size();
+  if (!(s > 0.0)) return path.points.col(0);  // also NaN
+  if (s >= path.length()) return path.points.col(m - 1);
+  int i = vertex;
+  while (i < m && path.arc_length(i) <= s) ++i;  // first vertex with arc length > s
+  vertex = i;
+  const double seg = path.arc_length(i) - path.arc_length(i - 1);
+  const double t = seg > 0.0 ? (s - path.arc_length(i - 1)) / seg : 0.0;
+  return path.points.col(i - 1) + t * (path.points.col(i) - path.points.col(i - 1));
+}
+
+// The aligned walk from arc length s0, where traj(0) projects onto the path.
 template <class Samples>
-double mean_aligned(const ReferencePath& path, const Samples& traj) {
+double mean_aligned_from(const ReferencePath& path, const Samples& traj, double s0) {
   const int n = traj.size();
   if (n == 0) return 0.0;
   Eigen::Vector3d prev = traj(0);
-  double s = closest_point(path, prev).arc_length;
+  double s = s0;
   double sum = 0.0;
+  int vertex = 0;
   for (int k = 0; k < n; ++k) {
     const Eigen::Vector3d p = traj(k);
     s += (p - prev).norm();
-    sum += (p - path.at(s)).norm();
+    sum += (p - at_forward(path, s, vertex)).norm();
     prev = p;
   }
   return sum / n;
+}
+
+template <class Samples>
+double mean_aligned(const ReferencePath& path, const Samples& traj) {
+  if (traj.size() == 0) return 0.0;
+  return mean_aligned_from(path, traj, closest_point(path, traj(0)).arc_length);
 }
 
 void check_rows(const SuccessorTrajectories& s, int row) {
@@ -207,7 +230,31 @@ void mean_closest_distances(const ReferencePath& path, const SuccessorTrajectori
 void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out) {
   const int rows = static_cast<int>(successors.x.rows());
   if (out.size() != rows) out.resize(rows);
-  for (int r = 0; r < rows; ++r) out(r) = mean_aligned(path, SuccessorSamples{successors, r});
+  mean_aligned_distances(path, successors, Eigen::Ref<Eigen::ArrayXd>(out.array()));
+}
+
+void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectories& successors,
+                            Eigen::Ref<Eigen::ArrayXd> out) {
+  const int rows = static_cast<int>(successors.x.rows());
+  if (out.size() != rows) throw std::invalid_argument("mean_aligned_distances: out has the wrong size");
+  if (successors.x.cols() == 0) {
+    out.setZero();
+    return;
+  }
+  // Successors start where the node is, so their first samples are all the
+  // same point: project it once, not once per primitive (the planner's
+  // hottest loop), and again only where a row starts elsewhere.
+  Eigen::Vector3d first(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
+  double s0 = 0.0;
+  for (int r = 0; r < rows; ++r) {
+    const SuccessorSamples traj{successors, r};
+    const Eigen::Vector3d p0 = traj(0);
+    if (!(p0 == first)) {  // NaN never equals: a NaN start is projected each time, as before
+      first = p0;
+      s0 = closest_point(path, p0).arc_length;
+    }
+    out(r) = mean_aligned_from(path, traj, s0);
+  }
 }
 
 int ReferencePathSet::slot(PathKind kind, int runway, int direction) const {

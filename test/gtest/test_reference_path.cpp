@@ -209,6 +209,38 @@ TEST(ReferencePath, SuccessorRowsGiveTheSameDistances) {
   EXPECT_THROW(sorts::mean_closest_distance(path, fan, lib.size()), std::out_of_range);
 }
 
+// The fast batched walk (one start projection, vertex search resumed) gives
+// exactly what the definition gives: project the start, walk the arc length,
+// look each point up with ReferencePath::at.
+TEST(ReferencePath, BatchedAlignedDistancesAreExactlyTheDefinition) {
+  const sorts::ReferencePath path = figure_eight();
+  const sorts::PrimitiveLibrary lib(sorts::load_primitive_config(kSourceDir + "/config/primitives.yaml"));
+  for (int start : {0, 50, 120, static_cast<int>(path.size()) - 1}) {
+    sorts::Pose pose;
+    pose.position = path.points.col(start) + Eigen::Vector3d(30.0, -40.0, 10.0);
+    pose.heading = 0.3 * start;
+    sorts::SuccessorTrajectories fan;
+    lib.place_all(pose, fan);
+    Eigen::ArrayXd out(lib.size());
+    sorts::mean_aligned_distances(path, fan, out);
+    for (int r = 0; r < lib.size(); ++r) {
+      Eigen::Vector3d prev(fan.x(r, 0), fan.y(r, 0), fan.z(r, 0));
+      double s = sorts::closest_point(path, prev).arc_length, sum = 0.0;
+      for (int k = 0; k < fan.x.cols(); ++k) {
+        const Eigen::Vector3d p(fan.x(r, k), fan.y(r, k), fan.z(r, k));
+        s += (p - prev).norm();
+        sum += (p - path.at(s)).norm();
+        prev = p;
+      }
+      ASSERT_DOUBLE_EQ(out(r), sum / fan.x.cols()) << "start " << start << ", primitive " << r;
+    }
+  }
+  Eigen::ArrayXd wrong(3);
+  sorts::SuccessorTrajectories fan;
+  lib.place_all(sorts::Pose{}, fan);
+  EXPECT_THROW(sorts::mean_aligned_distances(path, fan, wrong), std::invalid_argument);
+}
+
 // The committed default set (config/reference_paths.csv, `make artefacts`).
 TEST(ReferencePath, DefaultSetHasEveryArrivalAndDeparture) {
   const auto set = sorts::ReferencePathSet::load(kSourceDir + "/config/reference_paths.csv", kbtp());

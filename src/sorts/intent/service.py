@@ -83,8 +83,43 @@ def _fit(history, length):
     return np.concatenate((np.repeat(history[:, :1], length - t, axis=1), history), axis=1)
 
 
+def _uniform_arrays(nodes):
+    """The request's arrays at once, (positions (B, A, T, 3), goals (B, A),
+    wind (B, 2), ego (B,)), when every node has the same shape and passes
+    every check; None otherwise (``nodes_to_batch`` then checks node by node,
+    which names the bad node)."""
+    first = nodes[0]
+    a, t = int(first.num_agents), int(first.num_steps)
+    if not (1 <= a <= MAX_AGENTS and 2 <= t <= MAX_STEPS):
+        return None
+    try:
+        shapes = np.array([(n.num_agents, n.num_steps, n.ego_index) for n in nodes], dtype=np.int64)
+        dt = np.array([n.dt for n in nodes], dtype=np.float64)
+        pos = np.array([n.positions for n in nodes], dtype=np.float64)
+        g = np.array([np.frombuffer(n.goals, dtype=np.int8) if isinstance(n.goals, bytes) else n.goals
+                      for n in nodes], dtype=np.int64)
+        wind = np.array([n.wind for n in nodes], dtype=np.float64)
+    except (ValueError, TypeError):  # ragged: the nodes differ in size
+        return None
+    ok = (pos.shape == (len(nodes), a * t * 3) and g.shape == (len(nodes), a) and wind.shape == (len(nodes), 2)
+          and (shapes[:, 0] == a).all() and (shapes[:, 1] == t).all()
+          and ((shapes[:, 2] >= 0) & (shapes[:, 2] < a)).all()
+          and (np.abs(dt - 1.0) < 1e-3).all() and np.isfinite(pos).all() and np.isfinite(wind).all()
+          and ((g >= goals.UNKNOWN) & (g < goals.NUM_CODES)).all())
+    return (pos.reshape(len(nodes), a, t, 3), g, wind, shapes[:, 2]) if ok else None
+
+
 def nodes_to_batch(nodes, history, neighbours):
     """RawBatch of a list of IntentNode-like objects (raises RequestError)."""
+    uniform = _uniform_arrays(nodes) if nodes else None
+    if uniform is not None:
+        return _uniform_batch(*uniform, history, neighbours)
+    return node_by_node_batch(nodes, history, neighbours)
+
+
+def node_by_node_batch(nodes, history, neighbours):
+    """nodes_to_batch one node at a time: any mix of shapes, and the check
+    that fails names its node."""
     n = len(nodes)
     ego = np.zeros((n, history, 3))
     others = np.zeros((n, neighbours, history, 3))
@@ -104,6 +139,28 @@ def nodes_to_batch(nodes, history, neighbours):
             mask[i, :len(pick)] = True
     return RawBatch(torch.from_numpy(ego), torch.from_numpy(others), torch.from_numpy(mask),
                     torch.from_numpy(goal), torch.from_numpy(wind))
+
+
+def _uniform_batch(pos, g, wind, ego_index, history, neighbours):
+    """nodes_to_batch for nodes of one shape, vectorised: the same arrays as
+    the node-by-node path (the same fit, the same stable nearest-first order)."""
+    n, a = pos.shape[:2]
+    pos = _fit(pos.reshape(n * a, *pos.shape[2:]), history).reshape(n, a, history, 3)
+    rows = np.arange(n)
+    ego = pos[rows, ego_index]
+    goal = g[rows, ego_index]
+    others = np.zeros((n, neighbours, history, 3))
+    mask = np.zeros((n, neighbours), bool)
+    if neighbours and a > 1:
+        # The other aircraft of each node in index order, then nearest first (stable, as np.delete + argsort).
+        rest = np.array([np.delete(np.arange(a), e) for e in range(a)])[ego_index]        # (n, a - 1)
+        d = np.linalg.norm(pos[rows[:, None], rest, -1, :2] - ego[:, None, -1, :2], axis=2)
+        pick = np.take_along_axis(rest, np.argsort(d, axis=1, kind="stable"), axis=1)[:, :neighbours]
+        k = pick.shape[1]
+        others[:, :k] = pos[rows[:, None], pick]
+        mask[:, :k] = True
+    return RawBatch(torch.from_numpy(np.ascontiguousarray(ego)), torch.from_numpy(others), torch.from_numpy(mask),
+                    torch.from_numpy(goal), torch.from_numpy(np.ascontiguousarray(wind)))
 
 
 class IntentService:

@@ -4,7 +4,7 @@ Private rosparams:
 
     ~predictor    learned | constant_velocity | package.module:ClassName (default learned)
     ~checkpoint   the learned model's checkpoint (default: the package's config/intent_model.pt)
-    ~threads      torch.set_num_threads (default 2)
+    ~threads      torch.set_num_threads (default 1: see launch/intent_service.launch)
     ~samples      predicted futures per node scored against the primitives (default 20)
     ~temperature  p_theta temperature [m] (default action_probs.DEFAULT_TEMPERATURE_M)
     ~seed         seed of the sampled futures, fixed per call (default 0)
@@ -21,7 +21,7 @@ SERVICE_NAME = "/intent/query"     # the contract with the planner node
 
 def main():
     rospy.init_node("intent_service")
-    threads = int(rospy.get_param("~threads", 2))
+    threads = int(rospy.get_param("~threads", 1))
     torch.set_num_threads(max(1, threads))
 
     from sorts.maps import primitives

@@ -3,7 +3,10 @@
 Publishes (sim time stamps)
   /traffic             sorts/Traffic, every 1/~rate sim seconds; `decision` set
                        every ~decision_period sim seconds
-  /clock               rosgraph_msgs/Clock, every integration step
+  /clock               rosgraph_msgs/Clock, every integration step (realtime) or
+                       every picture (lockstep: nothing acts between pictures,
+                       and a message per step to every node cost a quarter of
+                       an episode's wall time)
   /tf                  map -> aircraft_<id>, with each picture
   /flight_sim/status   sorts/SimStatus, with each picture
 Subscribes
@@ -347,6 +350,8 @@ class FlightSimNode:
             if epoch is not None and (epoch != self.epoch or self.held):
                 return None
             stamp = rospy.Time.from_sec(self.sim.time)
+            if self.mode == "lockstep":  # ROS time reaches the picture's time before the picture does
+                self.clock_pub.publish(Clock(clock=stamp))
             states = self.sim.states()
             for t, ident, text in self.sim.events:
                 rospy.loginfo("flight_sim: t=%.1f aircraft %d: %s", t, ident, text)
@@ -454,8 +459,8 @@ class FlightSimNode:
                         break
                     self.sim.step()
                     now = self.sim.time
-                self.clock_pub.publish(Clock(clock=rospy.Time.from_sec(now)))
                 if self.mode == "realtime":
+                    self.clock_pub.publish(Clock(clock=rospy.Time.from_sec(now)))
                     ahead = (now - self.sim_start) / self.real_time_factor - (time.monotonic() - self.wall_start)
                     if ahead > 0:
                         time.sleep(ahead)

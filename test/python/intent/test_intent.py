@@ -219,6 +219,27 @@ def test_a_node_gets_the_same_p_theta_whatever_its_batch_neighbours(learned_serv
     assert service.node_seed(0, node) != service.node_seed(1, node)
 
 
+@pytest.mark.parametrize("agents, steps", [(1, 11), (2, 11), (4, 12), (5, 3)])
+def test_the_vectorised_request_path_builds_exactly_the_node_by_node_batch(agents, steps):
+    rng = np.random.default_rng(agents * 100 + steps)
+    nodes = []
+    for i in range(23):
+        tracks = [straight(rng.normal(size=3) * 3000, rng.uniform(0, 6.3), rng.uniform(30, 50), steps=steps)
+                  for _ in range(agents)]
+        node_goals = rng.integers(-1, goals.NUM_CODES, size=agents).tolist()
+        nodes.append(make_node(tracks, ego=i % agents, node_goals=node_goals, wind=rng.normal(size=2).tolist()))
+    fast = service.nodes_to_batch(nodes, 10, 3)
+    slow = service.node_by_node_batch(nodes, 10, 3)
+    for name in ("ego", "others", "other_mask", "goal", "wind"):
+        a, b = getattr(fast, name), getattr(slow, name)
+        assert a.dtype == b.dtype and a.shape == b.shape, name
+        assert torch.equal(a, b), name
+    # A request with one bad node still names it (the node-by-node check).
+    nodes[7].positions = nodes[7].positions[:-1]
+    with pytest.raises(service.RequestError, match="node 7"):
+        service.nodes_to_batch(nodes, 10, 3)
+
+
 @pytest.mark.parametrize("change, message", [
     (dict(ego_index=3), "ego_index"),
     (dict(num_steps=1), "num_steps"),
