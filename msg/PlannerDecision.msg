@@ -7,7 +7,7 @@ int32 iterations              # searches run
 int32 nodes                   # tree nodes allocated
 int32 leaves_evaluated        # new leaves sent to the intent model
 int32 intent_calls            # batched intent-model calls
-int32 intent_fallbacks        # decisions so far made with p_theta uniform (service missing or late)
+int32 intent_fallbacks        # decisions of this episode (since the last simulator reset) made with p_theta uniform (service missing or late)
 float64 latency_ms            # wall-clock time of the decision [ms]
 int32[] top_actions           # most visited root actions, best first ...
 int32[] top_visits            # ... and their visit counts

@@ -94,15 +94,17 @@ Eigen::Vector3d at_forward(const ReferencePath& path, double s, int& vertex) {
   return path.points.col(i - 1) + t * (path.points.col(i) - path.points.col(i - 1));
 }
 
-// The aligned walk from arc length s0, where traj(0) projects onto the path.
+// The aligned walk from traj(0)'s projection onto the path (arc length s0
+// on segment `segment`): every later s is at least s0, so the vertex search
+// may start at that segment's first vertex (arc length <= s0).
 template <class Samples>
-double mean_aligned_from(const ReferencePath& path, const Samples& traj, double s0) {
+double mean_aligned_from(const ReferencePath& path, const Samples& traj, const PathProjection& start) {
   const int n = traj.size();
   if (n == 0) return 0.0;
   Eigen::Vector3d prev = traj(0);
-  double s = s0;
+  double s = start.arc_length;
   double sum = 0.0;
-  int vertex = 0;
+  int vertex = std::max(start.segment, 0);
   for (int k = 0; k < n; ++k) {
     const Eigen::Vector3d p = traj(k);
     s += (p - prev).norm();
@@ -115,7 +117,7 @@ double mean_aligned_from(const ReferencePath& path, const Samples& traj, double 
 template <class Samples>
 double mean_aligned(const ReferencePath& path, const Samples& traj) {
   if (traj.size() == 0) return 0.0;
-  return mean_aligned_from(path, traj, closest_point(path, traj(0)).arc_length);
+  return mean_aligned_from(path, traj, closest_point(path, traj(0)));
 }
 
 void check_rows(const SuccessorTrajectories& s, int row) {
@@ -245,15 +247,15 @@ void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectori
   // same point: project it once, not once per primitive (the planner's
   // hottest loop), and again only where a row starts elsewhere.
   Eigen::Vector3d first(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
-  double s0 = 0.0;
+  PathProjection start;
   for (int r = 0; r < rows; ++r) {
     const SuccessorSamples traj{successors, r};
     const Eigen::Vector3d p0 = traj(0);
     if (!(p0 == first)) {  // NaN never equals: a NaN start is projected each time, as before
       first = p0;
-      s0 = closest_point(path, p0).arc_length;
+      start = closest_point(path, p0);
     }
-    out(r) = mean_aligned_from(path, traj, s0);
+    out(r) = mean_aligned_from(path, traj, start);
   }
 }
 

@@ -65,6 +65,8 @@ class ServiceIntentModel : public IntentModel {
     cache_index_.clear();
     cache_used_ = 0;
   }
+  // Counters back to zero (a new episode).
+  void reset_stats() { stats_ = IntentClientStats{}; }
   // True when the current decision fell back at least once.
   bool decision_fell_back() const { return decision_fell_back_; }
   const IntentClientStats& stats() const { return stats_; }

@@ -201,7 +201,8 @@ class PlannerNode {
       ROS_WARN("sorts_planner %d: intent service %s not up after %.0f s; deciding with uniform p_theta until it is",
                aircraft_id_, ic.service.c_str(), wait_s);
     }
-    traffic_sub_ = nh_.subscribe("/traffic", 20, &PlannerNode::on_traffic, this,
+    // Room for every picture between two decisions (10 at the defaults) while one is planned.
+    traffic_sub_ = nh_.subscribe("/traffic", 200, &PlannerNode::on_traffic, this,
                                  ros::TransportHints().tcpNoDelay());
     ROS_INFO("sorts_planner: aircraft %d, %s planner, runway %s entry %s, budget %d iterations / %.0f ms, "
              "intent service %s (deadline %.0f ms)",
@@ -272,8 +273,9 @@ class PlannerNode {
 
   void on_traffic(const sorts::Traffic::ConstPtr& msg) {
     const double t = msg->header.stamp.toSec();
-    // Time went backwards: the simulator was reset, a new episode begins.
-    if (last_picture_time_ >= 0.0 && t < last_picture_time_) start_episode();
+    // Time did not go on: the simulator was reset, a new episode begins
+    // (stamps strictly increase within an episode).
+    if (last_picture_time_ >= 0.0 && t <= last_picture_time_) start_episode();
     last_picture_time_ = t;
     for (const sorts::AircraftState& a : msg->aircraft) {
       if (!finite_state(a)) continue;
@@ -308,14 +310,22 @@ class PlannerNode {
   // every decision anyway).
   void start_episode() {
     intent_->clear_cache();
+    intent_->reset_stats();  // intent_fallbacks counts this episode's decisions
     rebuild_planners();
+    goal_unread_ = true;
   }
 
   // The episode manager sets ~runway and ~entry before each episode; a
   // cached read costs nothing when they have not changed.
   void refresh_goal() {
     std::string runway, entry;
-    if (pnh_.getParamCached("runway", runway) && pnh_.getParamCached("entry", entry) &&
+    // The first decision of an episode reads the master: a cached value is
+    // updated by a message that may not have arrived yet.
+    const bool fresh = goal_unread_;
+    goal_unread_ = false;
+    const bool have = fresh ? pnh_.getParam("runway", runway) && pnh_.getParam("entry", entry)
+                            : pnh_.getParamCached("runway", runway) && pnh_.getParamCached("entry", entry);
+    if (have &&
         (runway != runway_name_ || entry != entry_name_)) {
       runway_name_ = runway;
       entry_name_ = entry;
@@ -487,6 +497,7 @@ class PlannerNode {
   Eigen::Vector2d wind_ = Eigen::Vector2d::Zero();
   double track_timeout_s_ = 5.0;
   double last_picture_time_ = -1.0;
+  bool goal_unread_ = true;  // the next decision reads ~runway / ~entry from the master
   int history_keep_ = 13;
   double history_dt_ = 1.0;
   bool tree_markers_ = false;

@@ -48,7 +48,9 @@ class Repeatable(unittest.TestCase):
         agents = int(rospy.get_param("~agents"))
         deadline = time.monotonic() + float(rospy.get_param("~timeout", 800.0))
         self.wait_for(out, 1, deadline)
-        burners = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(os.cpu_count() or 2)]
+        # Busy loops that end with this process, however it ends.
+        burn = "import os\nparent = %d\nwhile os.getppid() == parent: pass\n" % os.getpid()
+        burners = [subprocess.Popen([sys.executable, "-c", burn]) for _ in range(os.cpu_count() or 2)]
         try:
             self.wait_for(out, 2, deadline)
         finally:

@@ -52,6 +52,14 @@ positive_int = _int_at_least(1, "positive")
 non_negative_int = _int_at_least(0, "non-negative")
 
 
+def port(text):
+    """A TCP port for a ROS master (1024..65000: workers add 10 per slot)."""
+    value = _int_at_least(1024, "port (1024..65000)")(text)
+    if value > 65000:
+        raise argparse.ArgumentTypeError("expected a port in 1024..65000, got %r" % text)
+    return value
+
+
 def command_group(sub, name, help_text):
     """`sorts NAME ACTION ...`: a command whose actions are sub-commands; returns
     the action's sub-parsers."""

@@ -15,7 +15,8 @@ def _cmd_experiments_run(args):
     if args.shard:
         todo = sweep.shard(todo, *sweep.parse_shard(args.shard))
     print("%d jobs (%s) on %d workers -> %s" % (len(todo), ", ".join(j.name for j in todo), args.workers, args.out))
-    codes = sweep.run(todo, args.out, seed=args.seed, workers=args.workers, launch_args=args.launch_arg)
+    codes = sweep.run(todo, args.out, seed=args.seed, workers=args.workers, launch_args=args.launch_arg,
+                      base_port=args.base_port)
     failed = [name for name, code in codes.items() if code not in (0, sweep.NOT_STARTED)]
     left = [name for name, code in codes.items() if code is sweep.NOT_STARTED]
     if not args.shard:
@@ -120,6 +121,8 @@ def add_commands(sub):
     run.add_argument("--seed", type=int, default=1)
     run.add_argument("--workers", type=arguments.positive_int, default=2, help="jobs at once, each with its own ROS master")
     run.add_argument("--shard", help="i/n: run only every n-th job starting at i (cluster job arrays)")
+    run.add_argument("--base-port", type=arguments.port, default=11411,
+                     help="ROS master port of the first worker; worker k uses BASE + 10 k (default 11411)")
     run.add_argument("--launch-arg", action="append", default=[], metavar="NAME:=VALUE",
                      help="extra self_play.launch argument, repeatable")
     run.set_defaults(func=_cmd_experiments_run)

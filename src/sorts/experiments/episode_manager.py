@@ -168,6 +168,7 @@ class EpisodeManager:
         judge = episode.EpisodeJudge(self.airport, sc, self.separation, self.max_episode)
         wall_start = time.monotonic()
         last_t = 0.0
+        started = False  # the released episode's first picture (t = 0) seen
         while not judge.done() and not rospy.is_shutdown():
             if time.monotonic() - wall_start > self.wall_limit:
                 rospy.logwarn("episode %d: wall-clock limit %.0f s reached", index, self.wall_limit)
@@ -177,7 +178,11 @@ class EpisodeManager:
             except queue.Empty:
                 continue
             t = pic.header.stamp.to_sec()
-            if t + 1e-6 < last_t:  # a picture from before the reset
+            if not started:  # anything before the released t = 0 picture is from before the reset
+                if t > 1e-6:
+                    continue
+                started = True
+            if t + 1e-6 < last_t:
                 continue
             last_t = t
             self.log.write("TRAFFIC", event_log.traffic_to_lcm(pic))

@@ -88,10 +88,12 @@ def roslaunch_command(job, folder, port, seed, launch_args):
             "seed:=%d" % seed, "out:=%s" % folder] + list(launch_args)
 
 
-def run(job_list, out, seed=1, workers=2, launch_args=(), log=print, command=roslaunch_command):
+def run(job_list, out, seed=1, workers=2, launch_args=(), log=print, command=roslaunch_command, base_port=BASE_PORT):
     """Run the jobs, `workers` at a time; returns {job name: exit code}, with
     NOT_STARTED for the jobs left out after a stop (see the module text).
-    `command(job, folder, port, seed, launch_args)` gives a job's argv."""
+    `command(job, folder, port, seed, launch_args)` gives a job's argv.
+    Worker k's ROS master listens on base_port + 10 k (runs that share a
+    machine, e.g. cluster array tasks on one node, need other base ports)."""
     stop_file = os.path.join(out, STOP_FILE)
     if os.path.exists(stop_file):
         raise RuntimeError("%s exists (a sweep was told to stop there): remove it to run" % stop_file)
@@ -132,7 +134,7 @@ def run(job_list, out, seed=1, workers=2, launch_args=(), log=print, command=ros
         return code
 
     def worker(slot):
-        port = BASE_PORT + 10 * slot
+        port = base_port + 10 * slot
         while True:
             with lock:
                 if not pending or should_stop():

@@ -9,8 +9,9 @@ the predictor's t_obs: latest samples kept, short ones padded by repeating
 the oldest), runs the predictor once on the whole batch and scores the
 primitives (``action_probs``). Each node's random draws come from a generator
 seeded by the node's own content (``node_seed``), so a node gets the same
-p_theta whatever its batch neighbours, the planner's cache or the order of
-requests. A malformed node refuses the whole request
+draws whatever its batch neighbours, the planner's cache or the order of
+requests (and the same p_theta to float rounding: matrix products block by
+batch size). A malformed node refuses the whole request
 (ok = False and a message naming the node and the problem); nothing is
 evaluated then.
 """
@@ -184,8 +185,8 @@ class IntentService:
         if len(nodes) > self.max_nodes:
             raise RequestError("%d nodes in one request, at most %d" % (len(nodes), self.max_nodes))
         raw = nodes_to_batch(nodes, self.predictor.history_length, self.predictor.neighbours)
-        # One generator per node, seeded by its content: the same node always
-        # gets the same answer, alone or in any batch (decisions repeat exactly).
+        # One generator per node, seeded by its content: the same node gets the
+        # same draws alone or in any batch (its p_theta to float rounding).
         gens = [torch.Generator().manual_seed(node_seed(self.seed, node)) for node in nodes]
         futures = self.predictor.predict(raw, self.samples, gens)
         heading = frames.heading_of(raw.ego)

@@ -239,6 +239,7 @@ class FlightSimNode:
         with self.lock:
             if not self.held:
                 return TriggerResponse(True, "not held")
+            epoch = self.epoch
         if self.mode == "lockstep":
             missing = self.wait_for_participants()
             if missing:
@@ -246,6 +247,8 @@ class FlightSimNode:
                               "answers may be lost", ", ".join(missing), "is" if len(missing) == 1 else "are",
                               self.deadline)
         with self.lock:
+            if self.epoch != epoch:  # reset again while we waited: that reset's caller releases it
+                return TriggerResponse(False, "reset while waiting for the participants; not released")
             self._restart_schedule()
             self.held = False
             count = len(self.sim.aircraft)
@@ -304,9 +307,11 @@ class FlightSimNode:
                 # Applied late, it would act at a step that depends on timing.
                 if msg.aircraft_id in self.late:
                     self.late[msg.aircraft_id] += 1
-                rospy.logwarn_throttle(2.0, "flight_sim: refused a late answer from aircraft %d (for the picture at "
-                                            "%.1f s; now %.1f s)" % (msg.aircraft_id, msg.decision_stamp.to_sec(),
-                                                                     self.sim.time))
+                    rospy.logwarn_throttle(2.0, "flight_sim: refused a late answer from aircraft %d (for the picture "
+                                                "at %.1f s; now %.1f s)" % (msg.aircraft_id,
+                                                                          msg.decision_stamp.to_sec(), self.sim.time))
+                else:  # its aircraft left (landed, failed, reset) while it planned: nothing to fly
+                    rospy.logdebug("flight_sim: answer for aircraft %d, which has left", msg.aircraft_id)
                 return
             if msg.mode == AircraftCommand.MODE_PRIMITIVE:
                 ok, reason = self.sim.command_primitive(msg.aircraft_id, msg.primitive_id)
@@ -350,7 +355,7 @@ class FlightSimNode:
             if epoch is not None and (epoch != self.epoch or self.held):
                 return None
             stamp = rospy.Time.from_sec(self.sim.time)
-            if self.mode == "lockstep":  # ROS time reaches the picture's time before the picture does
+            if self.mode == "lockstep":  # sim time for the nodes' clocks, once per picture
                 self.clock_pub.publish(Clock(clock=stamp))
             states = self.sim.states()
             for t, ident, text in self.sim.events:
@@ -366,11 +371,13 @@ class FlightSimNode:
             misses = sorted(self.misses.items())
             late = [self.late.get(i, 0) for i, _ in misses]
             judge_misses = self.judge_misses
-        traffic = Traffic()
-        traffic.header.stamp, traffic.header.frame_id = stamp, self.airport.frame_id
-        traffic.aircraft = [state_message(s, stamp, self.airport.frame_id) for s in states]
-        traffic.decision = decision
-        self.traffic_pub.publish(traffic)
+            # Sent under the lock too: a reset answered in between would let this
+            # picture of the old episode arrive after it (rospy's publish only queues).
+            traffic = Traffic()
+            traffic.header.stamp, traffic.header.frame_id = stamp, self.airport.frame_id
+            traffic.aircraft = [state_message(s, stamp, self.airport.frame_id) for s in states]
+            traffic.decision = decision
+            self.traffic_pub.publish(traffic)
         if self.tf is not None and states:
             transforms = []
             for s in states:
