@@ -178,12 +178,11 @@ class EpisodeManager:
             except queue.Empty:
                 continue
             t = pic.header.stamp.to_sec()
-            if not started:  # anything before the released t = 0 picture is from before the reset
-                if t > 1e-6:
-                    continue
-                started = True
-            if t + 1e-6 < last_t:
+            # Anything before the released t = 0 picture is from before the reset
+            # (afterwards the simulator publishes nothing of another episode).
+            if not started and t > 1e-6:
                 continue
+            started = True
             last_t = t
             self.log.write("TRAFFIC", event_log.traffic_to_lcm(pic))
             states = [{"id": a.id, "position": (a.position.x, a.position.y, a.position.z), "heading": a.heading}

@@ -16,6 +16,12 @@ from sorts.traffic import track_labels  # noqa: E402
 PATTERN_COLOURS = ("orange", "tab:purple", "tab:brown", "tab:olive")
 
 
+def _save(fig, path, dpi=100):
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+
+
 def _draw_airport(ax, airport):
     for i, rwy in enumerate(airport.runways):
         colour = PATTERN_COLOURS[i % len(PATTERN_COLOURS)]
@@ -63,9 +69,7 @@ def plot_airport(airport, library, path):
                  % (airport.name, library.size, library.duration), fontsize=10)
     ax.legend(loc="lower left", fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, dpi=110)
 
 
 def plot_scene(airport, scene, path):
@@ -106,9 +110,7 @@ def plot_tracks(airport, tracks, path, title="", events=()):
     ax_z.set_xlabel("sim time [s]")
     ax_z.set_ylabel("altitude MSL [m] (black: field, orange: pattern)")
     ax_z.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_reference_paths(airport, paths, png):
@@ -129,9 +131,7 @@ def plot_reference_paths(airport, paths, png):
         ax.set_xlabel("x [km]")
         ax.set_ylabel("y [km]")
         ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(png, dpi=100)
-    plt.close(fig)
+    _save(fig, png)
 
 
 def plot_cost_map(cm, out_dir, airport=None):
