@@ -34,6 +34,8 @@ struct PrimitiveSpec {
   int vertical_rate_index;
 };
 
+class PrimitiveLibrary;
+
 // All successor trajectories of one pose: row i is primitive i, column k is
 // sample k. Allocated once and refilled, so the planner's hot path does not
 // allocate.
@@ -41,6 +43,10 @@ struct SuccessorTrajectories {
   using Rows = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   Rows x, y, z;              // map-frame positions [m]
   Eigen::ArrayXd end_heading;  // heading at the end of each primitive [rad], wrapped
+  // The library the rows were placed from by place_all (nullptr for rows
+  // filled otherwise): a rigid copy of its body frame, so they share its
+  // arc lengths (PrimitiveLibrary::body_arc_length).
+  const PrimitiveLibrary* placed_from = nullptr;
 };
 
 class PrimitiveLibrary {
@@ -64,6 +70,16 @@ class PrimitiveLibrary {
   const SuccessorTrajectories::Rows& body_x() const { return body_x_; }
   const SuccessorTrajectories::Rows& body_y() const { return body_y_; }
   const SuccessorTrajectories::Rows& body_z() const { return body_z_; }
+  // Cumulative 3D arc length along each primitive's samples [m] (0 at
+  // sample 0, then the sum of the distances between consecutive samples):
+  // rotations and translations keep it, so it is every placed copy's too.
+  const SuccessorTrajectories::Rows& body_arc_length() const { return body_arc_; }
+  // The primitives grouped by identical body_arc_length rows (a left turn
+  // and its mirror-image right turn share theirs, a climb and the descent
+  // at the same rate too): group g is
+  // arc_group_members()[arc_group_start()[g] .. arc_group_start()[g + 1]).
+  const std::vector<int>& arc_group_members() const { return arc_members_; }
+  const std::vector<int>& arc_group_start() const { return arc_group_start_; }
   // 3 x samples trajectory of one primitive in the body frame.
   Eigen::Matrix3Xd body_trajectory(int id) const;
 
@@ -77,9 +93,13 @@ class PrimitiveLibrary {
   void place_all(const Pose& start, SuccessorTrajectories& out) const;
 
  private:
+  void group_arc_lengths();  // fills body_arc_ and the groups, once
+
   PrimitiveLibraryConfig config_;
   std::vector<PrimitiveSpec> specs_;
   SuccessorTrajectories::Rows body_x_, body_y_, body_z_;
+  SuccessorTrajectories::Rows body_arc_;
+  std::vector<int> arc_members_, arc_group_start_;
 };
 
 }  // namespace sorts

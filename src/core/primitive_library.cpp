@@ -80,6 +80,37 @@ PrimitiveLibrary::PrimitiveLibrary(const PrimitiveLibraryConfig& config) : confi
       }
     }
   }
+  group_arc_lengths();
+}
+
+void PrimitiveLibrary::group_arc_lengths() {
+  const int n = size(), s = samples();
+  body_arc_.resize(n, s);
+  for (int row = 0; row < n; ++row) {
+    double arc = 0.0;
+    body_arc_(row, 0) = 0.0;
+    for (int k = 1; k < s; ++k) {
+      arc += Eigen::Vector3d(body_x_(row, k) - body_x_(row, k - 1), body_y_(row, k) - body_y_(row, k - 1),
+                             body_z_(row, k) - body_z_(row, k - 1)).norm();
+      body_arc_(row, k) = arc;
+    }
+  }
+  // Rows with bit-identical arc lengths share a group (n is a few hundred:
+  // the quadratic scan runs once, at construction).
+  std::vector<int> group_of(static_cast<size_t>(n), -1);
+  arc_members_.clear();
+  arc_group_start_.clear();
+  for (int row = 0; row < n; ++row) {
+    if (group_of[static_cast<size_t>(row)] >= 0) continue;
+    arc_group_start_.push_back(static_cast<int>(arc_members_.size()));
+    for (int other = row; other < n; ++other) {
+      if (group_of[static_cast<size_t>(other)] < 0 && (body_arc_.row(other) == body_arc_.row(row)).all()) {
+        group_of[static_cast<size_t>(other)] = static_cast<int>(arc_group_start_.size()) - 1;
+        arc_members_.push_back(other);
+      }
+    }
+  }
+  arc_group_start_.push_back(static_cast<int>(arc_members_.size()));
 }
 
 int PrimitiveLibrary::id(int airspeed_index, int bank_index, int vertical_rate_index) const {
@@ -126,6 +157,7 @@ void PrimitiveLibrary::place_all(const Pose& start, SuccessorTrajectories& out) 
   out.x = c * body_x_ - s * body_y_ + start.position.x();
   out.y = s * body_x_ + c * body_y_ + start.position.y();
   out.z = body_z_ + start.position.z();
+  out.placed_from = this;
   out.end_heading.resize(size());
   for (int i = 0; i < size(); ++i) {
     out.end_heading(i) = units::wrap_angle(start.heading + specs_[static_cast<size_t>(i)].yaw_rate *

@@ -120,6 +120,51 @@ double mean_aligned(const ReferencePath& path, const Samples& traj) {
   return mean_aligned_from(path, traj, closest_point(path, traj(0)));
 }
 
+// mean_aligned_distances for rows placed by PrimitiveLibrary::place_all, the
+// planner's case (every row of every expanded node): all rows start at one
+// point, and their arc lengths are the library's body-frame ones, so the
+// path points they are compared with (at s0 + arc) depend only on the arc
+// row. They are looked up once per group of rows sharing it (a turn and its
+// mirror image, a climb and the descent at its rate: 80 groups of the 252
+// default primitives) instead of once per row, and each row's distances are then
+// one vectorised pass. The same quantities as the definition's walk; the
+// arc lengths come from the body frame, so sums differ by float rounding
+// (1e-12 m; gtest). False (nothing written) when the rows do not fit the
+// fast path (a NaN start, more samples than the stack buffer holds).
+constexpr int kMaxGroupSamples = 128;
+
+bool aligned_distances_by_group(const ReferencePath& path, const SuccessorTrajectories& successors,
+                                Eigen::Ref<Eigen::ArrayXd> out) {
+  const PrimitiveLibrary& lib = *successors.placed_from;
+  const int rows = static_cast<int>(successors.x.rows()), n = static_cast<int>(successors.x.cols());
+  if (rows != lib.size() || n != lib.samples() || n > kMaxGroupSamples) return false;
+  const Eigen::Vector3d p0(successors.x(0, 0), successors.y(0, 0), successors.z(0, 0));
+  if (!p0.allFinite()) return false;
+  const PathProjection start = closest_point(path, p0);
+  const SuccessorTrajectories::Rows& arc = lib.body_arc_length();
+  const std::vector<int>& members = lib.arc_group_members();
+  const std::vector<int>& group_start = lib.arc_group_start();
+  using Samples = Eigen::Array<double, Eigen::Dynamic, 1, 0, kMaxGroupSamples, 1>;
+  Samples rx(n), ry(n), rz(n);  // the group's path points, on the stack
+  for (size_t g = 0; g + 1 < group_start.size(); ++g) {
+    const int first = members[static_cast<size_t>(group_start[g])];
+    int vertex = std::max(start.segment, 0);
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d q = at_forward(path, start.arc_length + arc(first, k), vertex);
+      rx(k) = q.x();
+      ry(k) = q.y();
+      rz(k) = q.z();
+    }
+    for (int m = group_start[g]; m < group_start[g + 1]; ++m) {
+      const int r = members[static_cast<size_t>(m)];
+      const auto x = successors.x.row(r).transpose(), y = successors.y.row(r).transpose(),
+                 z = successors.z.row(r).transpose();
+      out(r) = ((x - rx).square() + (y - ry).square() + (z - rz).square()).sqrt().sum() / n;
+    }
+  }
+  return true;
+}
+
 void check_rows(const SuccessorTrajectories& s, int row) {
   if (row < 0 || row >= s.x.rows()) throw std::out_of_range("successor row " + std::to_string(row) + " out of range");
 }
@@ -243,6 +288,7 @@ void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectori
     out.setZero();
     return;
   }
+  if (successors.placed_from != nullptr && aligned_distances_by_group(path, successors, out)) return;
   // Successors start where the node is, so their first samples are all the
   // same point: project it once, not once per primitive (the planner's
   // hottest loop), and again only where a row starts elsewhere.

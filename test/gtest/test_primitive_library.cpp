@@ -133,6 +133,46 @@ TEST(PrimitiveLibrary, PlaceAllMatchesPlaceForEveryPrimitive) {
   EXPECT_LT(worst, 1e-9);
 }
 
+// The arc lengths p_r's aligned walk reads: every placed copy's own (a rigid
+// motion keeps them), grouped so that a turn shares its mirror image's, and a
+// climb the descent's at the same rate.
+TEST(PrimitiveLibrary, ArcLengthsHoldForPlacedCopiesAndMirrorTurnsShareThem) {
+  const PrimitiveLibrary lib = default_library();
+  sorts::SuccessorTrajectories placed;
+  lib.place_all(sorts::Pose{Eigen::Vector3d(1200.0, -800.0, 700.0), -2.1}, placed);
+  const auto& arc = lib.body_arc_length();
+  for (int i = 0; i < lib.size(); ++i) {
+    double s = 0.0;
+    EXPECT_EQ(arc(i, 0), 0.0);
+    for (int k = 1; k < lib.samples(); ++k) {
+      s += Eigen::Vector3d(placed.x(i, k) - placed.x(i, k - 1), placed.y(i, k) - placed.y(i, k - 1),
+                           placed.z(i, k) - placed.z(i, k - 1)).norm();
+      ASSERT_NEAR(arc(i, k), s, 1e-9) << "primitive " << i << ", sample " << k;
+    }
+    // About airspeed x time: the chords of a turn are a little shorter.
+    EXPECT_NEAR(arc(i, lib.samples() - 1), lib.spec(i).airspeed * lib.duration(), 0.01 * lib.spec(i).airspeed * lib.duration());
+  }
+  // 4 airspeeds x 4 |vertical rate| values (0, 250, 500, 1000 ft/min) x 5 |bank| values (0, 2, 7, 15, 30 deg).
+  const auto& start = lib.arc_group_start();
+  const auto& members = lib.arc_group_members();
+  ASSERT_EQ(start.size(), 4u * 4u * 5u + 1u);
+  ASSERT_EQ(members.size(), static_cast<size_t>(lib.size()));
+  std::vector<int> seen(static_cast<size_t>(lib.size()), 0);
+  for (size_t g = 0; g + 1 < start.size(); ++g) {
+    const auto& first = lib.spec(members[static_cast<size_t>(start[g])]);
+    EXPECT_LE(start[g + 1] - start[g], 4);
+    for (int m = start[g]; m < start[g + 1]; ++m) {
+      const int id = members[static_cast<size_t>(m)];
+      ++seen[static_cast<size_t>(id)];
+      EXPECT_EQ(lib.spec(id).airspeed, first.airspeed);
+      EXPECT_EQ(std::abs(lib.spec(id).vertical_rate), std::abs(first.vertical_rate));
+      EXPECT_EQ(std::abs(lib.spec(id).bank), std::abs(first.bank));
+      EXPECT_TRUE((arc.row(id) == arc.row(members[static_cast<size_t>(start[g])])).all());
+    }
+  }
+  for (int count : seen) EXPECT_EQ(count, 1);
+}
+
 TEST(PrimitiveLibrary, UnusableConfigsAreRefusedWithAReason) {
   sorts::PrimitiveLibraryConfig config;
   config.airspeeds = {30.0};

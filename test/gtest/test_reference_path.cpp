@@ -202,17 +202,21 @@ TEST(ReferencePath, SuccessorRowsGiveTheSameDistances) {
     EXPECT_NEAR(closest(id), sorts::mean_closest_distance(path, traj), 1e-9);
     EXPECT_NEAR(aligned(id), sorts::mean_aligned_distance(path, traj), 1e-9);
     EXPECT_DOUBLE_EQ(sorts::mean_closest_distance(path, fan, id), closest(id));
-    EXPECT_DOUBLE_EQ(sorts::mean_aligned_distance(path, fan, id), aligned(id));
+    // The batch reads the library's body-frame arc lengths: float rounding apart.
+    EXPECT_NEAR(sorts::mean_aligned_distance(path, fan, id), aligned(id), 1e-9);
   }
   // Some primitive follows the path closely from a point on it.
   EXPECT_LT(closest.minCoeff(), 50.0);
   EXPECT_THROW(sorts::mean_closest_distance(path, fan, lib.size()), std::out_of_range);
 }
 
-// The fast batched walk (one start projection, vertex search resumed) gives
-// exactly what the definition gives: project the start, walk the arc length,
-// look each point up with ReferencePath::at.
-TEST(ReferencePath, BatchedAlignedDistancesAreExactlyTheDefinition) {
+// The fast batched walk gives what the definition gives: project the start,
+// walk the arc length, look each point up with ReferencePath::at. Rows placed
+// by the library take the grouped path (arc lengths from the body frame, path
+// points once per group: equal to float rounding); the same rows copied by
+// hand take the per-row walk (one start projection, vertex search resumed:
+// exactly the definition).
+TEST(ReferencePath, BatchedAlignedDistancesAreTheDefinition) {
   const sorts::ReferencePath path = figure_eight();
   const sorts::PrimitiveLibrary lib(sorts::load_primitive_config(kSourceDir + "/config/primitives.yaml"));
   for (int start : {0, 50, 120, static_cast<int>(path.size()) - 1}) {
@@ -221,8 +225,15 @@ TEST(ReferencePath, BatchedAlignedDistancesAreExactlyTheDefinition) {
     pose.heading = 0.3 * start;
     sorts::SuccessorTrajectories fan;
     lib.place_all(pose, fan);
-    Eigen::ArrayXd out(lib.size());
+    ASSERT_EQ(fan.placed_from, &lib);
+    Eigen::ArrayXd out(lib.size()), by_hand(lib.size());
     sorts::mean_aligned_distances(path, fan, out);
+    sorts::SuccessorTrajectories copy;
+    copy.x = fan.x;
+    copy.y = fan.y;
+    copy.z = fan.z;
+    ASSERT_EQ(copy.placed_from, nullptr);
+    sorts::mean_aligned_distances(path, copy, by_hand);
     for (int r = 0; r < lib.size(); ++r) {
       Eigen::Vector3d prev(fan.x(r, 0), fan.y(r, 0), fan.z(r, 0));
       double s = sorts::closest_point(path, prev).arc_length, sum = 0.0;
@@ -232,7 +243,8 @@ TEST(ReferencePath, BatchedAlignedDistancesAreExactlyTheDefinition) {
         sum += (p - path.at(s)).norm();
         prev = p;
       }
-      ASSERT_DOUBLE_EQ(out(r), sum / fan.x.cols()) << "start " << start << ", primitive " << r;
+      ASSERT_DOUBLE_EQ(by_hand(r), sum / fan.x.cols()) << "start " << start << ", primitive " << r;
+      ASSERT_NEAR(out(r), sum / fan.x.cols(), 1e-9) << "start " << start << ", primitive " << r;
     }
   }
   Eigen::ArrayXd wrong(3);

@@ -49,9 +49,13 @@ class PrimitiveScorer:
         m[torch.arange(self.samples), lo + 1] += frac
         self.interp = m
         self.horizon = horizon
-        flat = self.body.reshape(self.num_primitives, -1)                            # (A, S x 3)
-        self.body_flat_t = flat.t().contiguous()                                      # (S x 3, A)
+        # The library flattened component-major, (A, 3 x S): x of every sample,
+        # then y, then z, the layout the interpolation product below gives.
+        flat = self.body.permute(0, 2, 1).reshape(self.num_primitives, -1)
+        self.body_flat_t = flat.t().contiguous()                                      # (3 x S, A)
         self.body_sq = flat.pow(2).sum(dim=1)                                         # (A,)
+        # Futures are read from t = dt on (t = 0 is "now", the origin): (horizon, S).
+        self.interp_t = m[:, 1:].t().contiguous()
 
     def place(self, origin, heading):
         """All primitives from poses: (B, A, S, 3) map frame (what place_all gives)."""
@@ -62,6 +66,12 @@ class PrimitiveScorer:
     def distances(self, futures, origin, heading):
         """RMS distance (B, A, K) [m] of every primitive to every predicted future.
         futures: (B, K, horizon, 3) map frame at dt .. horizon dt."""
+        return self._distances_by_future(futures, origin, heading).transpose(1, 2)
+
+    def _distances_by_future(self, futures, origin, heading):
+        """distances() laid out (B, K, A), contiguous: the softmax over
+        primitives then runs along memory (over the middle axis of a
+        transposed view it took four times as long)."""
         futures = futures.to(torch.float32)
         origin = origin.to(torch.float32)
         heading = heading.to(torch.float32)
@@ -69,15 +79,16 @@ class PrimitiveScorer:
         rel = futures - origin.view(b, 1, 1, 3)
         # Into the body frame: rotate by -heading about z.
         c, s = torch.cos(heading).view(b, 1, 1), torch.sin(heading).view(b, 1, 1)
-        body = torch.stack((c * rel[..., 0] + s * rel[..., 1], -s * rel[..., 0] + c * rel[..., 1], rel[..., 2]), dim=-1)
-        full = torch.cat((body.new_zeros((b, k, 1, 3)), body), dim=2)                # t = 0 is now
-        q = torch.einsum("sh,bkhd->bksd", self.interp, full).reshape(b * k, -1)       # (B K, S x 3)
+        body = torch.stack((c * rel[..., 0] + s * rel[..., 1], -s * rel[..., 0] + c * rel[..., 1], rel[..., 2]),
+                           dim=2)                                                     # (B, K, 3, horizon)
+        # At the primitive's sample times, one product for all: (B K 3, horizon) x (horizon, S).
+        q = (body.reshape(b * k * 3, -1) @ self.interp_t).reshape(b * k, -1)          # (B K, 3 x S)
         d2 = (self.body_sq.view(1, -1) + q.pow(2).sum(dim=1, keepdim=True)
               - 2.0 * (q @ self.body_flat_t)) / self.samples                          # (B K, A)
-        return d2.clamp(min=0.0).sqrt().view(b, k, self.num_primitives).transpose(1, 2)
+        return d2.clamp_(min=0.0).sqrt_().view(b, k, self.num_primitives)
 
     def probabilities(self, futures, origin, heading):
         """p_theta (B, A): every row non-negative, summing to 1."""
-        d = self.distances(futures, origin, heading)
-        p = torch.softmax(-d / self.temperature, dim=1).mean(dim=2)
+        d = self._distances_by_future(futures, origin, heading)
+        p = torch.softmax(d.mul_(-1.0 / self.temperature), dim=2).mean(dim=1)
         return p / p.sum(dim=1, keepdim=True)

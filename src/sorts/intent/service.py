@@ -76,6 +76,27 @@ def node_seed(seed, node):
     return int.from_bytes(h.digest(), "little") & 0x7FFF_FFFF_FFFF_FFFF
 
 
+def _row_seeds(seed, pos, g, wind, ego_index):
+    """node_seed of every node of a uniform request, from its arrays (the
+    same bytes hashed: float32 tracks, int64 mover and shape, int8 goals,
+    float32 wind), without converting each message's lists again."""
+    n, a, t = pos.shape[:3]
+    pos32 = pos.reshape(n, -1).astype(np.float32)
+    g8 = g.astype(np.int8)
+    w32 = wind.astype(np.float32)
+    base = hashlib.blake2b(digest_size=8)
+    base.update(int(seed).to_bytes(8, "little", signed=True))
+    seeds = []
+    for i in range(n):
+        h = base.copy()
+        h.update(pos32[i].tobytes())
+        h.update(np.array([ego_index[i], a, t], dtype=np.int64).tobytes())
+        h.update(g8[i].tobytes())
+        h.update(w32[i].tobytes())
+        seeds.append(int.from_bytes(h.digest(), "little") & 0x7FFF_FFFF_FFFF_FFFF)
+    return seeds
+
+
 def _fit(history, length):
     """Numpy version of frames.fit_history for one (A, T, 3) array."""
     t = history.shape[1]
@@ -184,10 +205,17 @@ class IntentService:
             return np.zeros((0, self.num_primitives), np.float32)
         if len(nodes) > self.max_nodes:
             raise RequestError("%d nodes in one request, at most %d" % (len(nodes), self.max_nodes))
-        raw = nodes_to_batch(nodes, self.predictor.history_length, self.predictor.neighbours)
+        history, neighbours = self.predictor.history_length, self.predictor.neighbours
+        uniform = _uniform_arrays(nodes)
+        if uniform is not None:
+            raw = _uniform_batch(*uniform, history, neighbours)
+            seeds = _row_seeds(self.seed, *uniform)
+        else:
+            raw = node_by_node_batch(nodes, history, neighbours)
+            seeds = [node_seed(self.seed, node) for node in nodes]
         # One generator per node, seeded by its content: the same node gets the
         # same draws alone or in any batch (its p_theta to float rounding).
-        gens = [torch.Generator().manual_seed(node_seed(self.seed, node)) for node in nodes]
+        gens = [torch.Generator().manual_seed(s) for s in seeds]
         futures = self.predictor.predict(raw, self.samples, gens)
         heading = frames.heading_of(raw.ego)
         p = self.scorer.probabilities(futures, raw.ego[:, -1, :], heading)

@@ -234,6 +234,8 @@ def test_the_vectorised_request_path_builds_exactly_the_node_by_node_batch(agent
         a, b = getattr(fast, name), getattr(slow, name)
         assert a.dtype == b.dtype and a.shape == b.shape, name
         assert torch.equal(a, b), name
+    # The seeds read from the arrays are each node's node_seed (the same bytes hashed).
+    assert service._row_seeds(5, *service._uniform_arrays(nodes)) == [service.node_seed(5, n) for n in nodes]
     # A request with one bad node still names it (the node-by-node check).
     nodes[7].positions = nodes[7].positions[:-1]
     with pytest.raises(service.RequestError, match="node 7"):
