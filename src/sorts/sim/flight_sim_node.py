@@ -313,6 +313,10 @@ class FlightSimNode:
                 else:  # its aircraft left (landed, failed, reset) while it planned: nothing to fly
                     rospy.logdebug("flight_sim: answer for aircraft %d, which has left", msg.aircraft_id)
                 return
+            if self.mode == "lockstep" and msg.aircraft_id not in self.sim.aircraft:
+                # Answered in time, but the judge removed its aircraft at this very picture (landed or failed).
+                rospy.logdebug("flight_sim: answer for aircraft %d, which has left", msg.aircraft_id)
+                return
             if msg.mode == AircraftCommand.MODE_PRIMITIVE:
                 ok, reason = self.sim.command_primitive(msg.aircraft_id, msg.primitive_id)
             elif msg.mode == AircraftCommand.MODE_SETPOINTS:
