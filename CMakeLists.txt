@@ -67,6 +67,7 @@ catkin_package(
 add_library(sorts_core STATIC
   src/core/primitive_library.cpp
   src/core/airport.cpp
+  src/core/landing.cpp
   src/core/config_yaml.cpp
   src/core/yaml_document.cpp
   src/core/reference_path.cpp
@@ -155,7 +156,7 @@ target_compile_definitions(planner_bench PRIVATE SORTS_SOURCE_DIR="${PROJECT_SOU
 # ---- sorts._core (src/python/): the core seen from Python -------------------------
 # Built into the devel space's Python package (for tests from the build tree)
 # and installed next to the rest of the `sorts` Python package.
-pybind11_add_module(_core src/python/bindings.cpp src/python/bindings_maps.cpp)
+pybind11_add_module(_core src/python/bindings.cpp src/python/bindings_maps.cpp src/python/bindings_landing.cpp)
 target_link_libraries(_core PRIVATE sorts_core)
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
@@ -188,7 +189,7 @@ if(CATKIN_ENABLE_TESTING)
   # One gtest binary per file; every test may use the stand-in evaluators.
   foreach(t test_primitive_library test_airport test_reference_path test_cost_map test_models
             test_search_tree test_separation test_tcpa test_mcts_planner test_baseline_planner
-            test_planner_config)
+            test_planner_config test_landing)
     catkin_add_gtest(${t} test/gtest/${t}.cpp)
     target_link_libraries(${t} sorts_standins sorts_core gtest_main)
     target_compile_definitions(${t} PRIVATE ${SORTS_TEST_DEFS})

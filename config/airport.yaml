@@ -34,6 +34,27 @@ airport:
     agl_max_m: 250.0
     heading_tolerance_deg: 30.0     # |heading - landing heading|
 
+  # The stabilised-approach landing (include/sorts/landing.h): the planner's
+  # terminal test and the judge's success. An aircraft lands when it crosses
+  # the gate having been established on final, without a break, over at
+  # least min_established_m. Calibrated on the 16 real TrajAir arrivals
+  # (all land; their runs are 0.45-9 km, median 1.6 km) and on cut-ins that
+  # must not land (a 30 deg intercept 400 m out, a turn onto final over the
+  # threshold, a pass above the glide path): test_landing (gtest, pytest).
+  landing:
+    min_established_m: 402.0        # AC 90-66C: a final of at least 1/4 statute mile
+    gate_along_m: 0.0               # the gate: the threshold
+    final_max_m: 10000.0            # a run may start no farther out
+    past_threshold_max_m: 300.0     # samples over the runway still count (1 Hz pictures are ~40 m apart)
+    cross_track_m: 30.0             # funnel half-width at the threshold: runway half-width + ADS-B noise
+    cross_track_per_m: 0.05         # its widening per metre out (~3 deg): 80 m at 1 km out
+    course_tolerance_deg: 15.0      # ground track vs runway heading (the FAA's stabilised-approach
+                                    # criteria: "on the correct track", AC 120-71B; real finals <= 11 deg)
+    glide_path_deg: 3.0             # AIM 2-1-2: visual glide slope indicators, 3 deg
+    above_glide_path_m: 60.0        # ~200 ft above it at most ("on the correct flight path": high
+                                    # passes do not land)
+    height_min_m: -150.0            # ADS-B (baro) altitudes of real tracks read up to ~130 m low
+    max_climb_mps: 1.5              # descending or level (~300 ft/min: ADS-B's 25 ft altitude steps)
   runways:
     - name: "08"
       threshold_m: [0.0, 0.0]

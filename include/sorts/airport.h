@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "sorts/landing.h"
+
 namespace sorts {
 
 // Landing goal region in a runway's frame (see config/airport.yaml).
@@ -62,7 +64,8 @@ struct Airport {
   double spawn_ring_radius = 10000.0;    // [m]
   double boundary_radius = 12000.0;      // [m]
   PatternGeometry pattern;
-  GoalRegion goal;
+  GoalRegion goal;        // where reference paths end (their labelling)
+  LandingCriteria landing;  // when an aircraft has landed (planner and judge)
   std::vector<Runway> runways;
   std::vector<EntryDirection> entry_directions;
 

@@ -15,8 +15,9 @@
 // New leaves are evaluated in batches: up to batch_size leaves are collected
 // with virtual loss, then one IntentModel call serves them all.
 //
-// Terminal states: the ego reaching the goal region of its runway aligned
-// (goal_value), loss of separation (a node whose every successor is pruned:
+// Terminal states: the ego landing on its runway (goal_value; sorts/landing.h:
+// the threshold crossed after an unbroken established final of 1/4 mile, the
+// judge's definition, so a cut-in is no landing), loss of separation (a node whose every successor is pruned:
 // collision_value for all), the ego leaving the boundary (boundary_value).
 // Other tree agents that land or leave stop moving and stop constraining.
 //
@@ -158,6 +159,8 @@ class MctsPlanner {
   void reprune_root();
   int create_child(int parent, int action);
   void evaluate_values(int node);
+  // An agent's approach so far, replayed from its recent track.
+  ApproachProgress approach_so_far(const AgentInput& agent) const;
   // Edges, pruning, p_r; queues the node for p_theta. False when every successor is pruned.
   bool expand(int node);
   void collect_moves(int node);

@@ -18,6 +18,8 @@
 
 #include <Eigen/Core>
 
+#include "sorts/landing.h"
+
 namespace sorts {
 
 // Most aircraft one tree can expand ("all aircraft in the tree" is limited by it).
@@ -33,6 +35,7 @@ struct AgentNodeState {
   double vertical_rate = 0.0;  // [m/s] of the last primitive
   int16_t steps = 0;           // primitives flown since the root; its time is root time + steps * duration
   AgentStatus status = AgentStatus::kFlying;
+  ApproachProgress approach;   // its established final so far (kReachedGoal: it landed)
 };
 
 struct Edge {

@@ -119,6 +119,40 @@ Airport airport_from_yaml(const std::string& text, const std::string& source) {
     throw rg.error("along_min_m", "and agl_min_m must be below their maxima");
   }
 
+  const YAML::Node l = r.child(a, "landing");
+  const Reader rl(source, "airport.landing.");
+  LandingCriteria& landing = airport.landing;
+  landing.min_established = rl.number(l, "min_established_m");
+  landing.gate_along = rl.number(l, "gate_along_m");
+  landing.final_max = rl.number(l, "final_max_m");
+  landing.past_threshold_max = rl.number(l, "past_threshold_max_m");
+  landing.cross_track = rl.number(l, "cross_track_m");
+  landing.cross_track_per_m = rl.number(l, "cross_track_per_m");
+  landing.course_tolerance = units::deg(rl.number(l, "course_tolerance_deg"));
+  landing.glide_path = units::deg(rl.number(l, "glide_path_deg"));
+  landing.above_glide_path = rl.number(l, "above_glide_path_m");
+  landing.height_min = rl.number(l, "height_min_m");
+  landing.max_climb = rl.number(l, "max_climb_mps");
+  if (landing.min_established <= 0.0) throw rl.error("min_established_m", "must be positive");
+  if (landing.final_max <= landing.gate_along + landing.min_established) {
+    throw rl.error("final_max_m", "must exceed gate_along_m + min_established_m");
+  }
+  if (landing.past_threshold_max < 0.0 || -landing.gate_along > landing.past_threshold_max) {
+    throw rl.error("past_threshold_max_m", "must be >= 0 and reach the gate");
+  }
+  if (landing.cross_track <= 0.0 || landing.cross_track_per_m < 0.0) {
+    throw rl.error("cross_track_m", "must be positive (and cross_track_per_m >= 0)");
+  }
+  if (landing.course_tolerance <= 0.0 || landing.course_tolerance >= units::deg(90.0)) {
+    throw rl.error("course_tolerance_deg", "must be in (0, 90)");
+  }
+  if (landing.glide_path <= 0.0 || landing.glide_path >= units::deg(15.0)) {
+    throw rl.error("glide_path_deg", "must be in (0, 15)");
+  }
+  if (landing.above_glide_path <= landing.height_min) {
+    throw rl.error("above_glide_path_m", "must exceed height_min_m");
+  }
+
   const YAML::Node runways = r.child(a, "runways");
   if (!runways.IsSequence() || runways.size() == 0) throw r.error("runways", "must be a non-empty list");
   for (size_t i = 0; i < runways.size(); ++i) {

@@ -221,11 +221,24 @@ void MctsPlanner::init_root() {
     st.heading = units::wrap_angle(a.pose.heading);
     st.airspeed = a.airspeed;
     st.vertical_rate = a.vertical_rate;
+    st.approach = approach_so_far(a);
   }
   tree_.node(root).mover = 0;
   evaluate_values(root);
   if (expand(root)) flush_batch();
   tree_.node(root).visits = 1;
+}
+
+ApproachProgress MctsPlanner::approach_so_far(const AgentInput& a) const {
+  Eigen::Matrix3Xd track(3, static_cast<Eigen::Index>(a.history.size()));
+  for (size_t k = 0; k < a.history.size(); ++k) track.col(static_cast<Eigen::Index>(k)) = a.history[k];
+  Eigen::VectorXd course, climb;
+  track_course_and_climb(track, 1.0, course, climb);
+  ApproachProgress p;
+  for (Eigen::Index k = 0; k < track.cols(); ++k) {
+    advance_approach(airport_, a.goal_runway, p, track.col(k), course(k), climb(k));
+  }
+  return p;
 }
 
 int MctsPlanner::next_mover(const AgentNodeState* states, int after) const {
@@ -266,13 +279,15 @@ int MctsPlanner::create_child(int parent, int action) {
   const int runway = situation_->agents[static_cast<size_t>(tree_agents_[static_cast<size_t>(m)])].goal_runway;
   const double c0 = std::cos(start.heading), s0 = std::sin(start.heading);
   const int S = library_.samples();
-  // The goal counts when any sample of the move is in the region, aligned.
+  // The move's samples (about 1 s apart) feed the agent's approach: it lands
+  // at the sample that crosses the threshold after an established final
+  // (sorts/landing.h, the judge's definition).
   for (int k = 1; k < S; ++k) {
     const double bx = library_.body_x()(action, k), by = library_.body_y()(action, k);
     const Eigen::Vector3d p = start.position + Eigen::Vector3d(c0 * bx - s0 * by, s0 * bx + c0 * by,
                                                                library_.body_z()(action, k));
     const double heading = start.heading + spec.yaw_rate * library_.sample_time(k);
-    if (airport_.in_goal(runway, p, heading)) {
+    if (advance_approach(airport_, runway, a.approach, p, heading, spec.vertical_rate)) {
       a.position = p;
       a.heading = units::wrap_angle(heading);
       a.status = AgentStatus::kReachedGoal;

@@ -176,7 +176,9 @@ class PlannerNode {
     ic.cache_capacity = pnh_.param("intent/cache_capacity", ic.cache_capacity);
     if (ic.history_length < 1) throw std::runtime_error("~intent/history_length must be >= 1");
     intent_ = std::make_unique<sorts::ServiceIntentModel>(ic, library_->size());
-    history_keep_ = std::max(ic.history_length, 2) + 2;
+    // The intent model's t_obs, and at least 30 s: the planner replays the
+    // ego's approach from it (a 1/4 mile final takes 13 s at 60 kt).
+    history_keep_ = std::max(std::max(ic.history_length, 2) + 2, 30);
     history_dt_ = ic.history_dt;
 
     // Publishers first: the lockstep simulator waits for our answers from

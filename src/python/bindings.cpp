@@ -13,7 +13,8 @@ namespace py = pybind11;
 using sorts::Airport;
 
 namespace sorts {
-void bind_maps(py::module_& m);  // reference paths and cost map: bindings_maps.cpp
+void bind_maps(py::module_& m);     // reference paths and cost map: bindings_maps.cpp
+void bind_landing(py::module_& m);  // the stabilised-approach landing: bindings_landing.cpp
 }  // namespace sorts
 using sorts::PrimitiveLibrary;
 
@@ -151,6 +152,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("boundary_radius", &Airport::boundary_radius)
       .def_readonly("pattern", &Airport::pattern)
       .def_readonly("goal", &Airport::goal)
+      .def_readonly("landing", &Airport::landing)
       .def_readonly("runways", &Airport::runways)
       .def_readonly("entry_directions", &Airport::entry_directions)
       .def("pattern_altitude_msl", &Airport::pattern_altitude_msl)
@@ -175,5 +177,6 @@ PYBIND11_MODULE(_core, m) {
   m.def("primitive_config_from_yaml", &sorts::primitive_config_from_yaml, py::arg("text"),
         py::arg("source"));
 
+  sorts::bind_landing(m);  // the stabilised-approach landing
   sorts::bind_maps(m);  // reference paths, cost map
 }

@@ -7,47 +7,11 @@
 
 #include "sorts/cost_map.h"
 #include "sorts/reference_path.h"
+#include "buffers.h"
 
 namespace py = pybind11;
 
 namespace sorts {
-
-namespace {
-
-// Inputs come in through the buffer protocol, not pybind11's numpy casters:
-// the pinned numpy 2 and Debian's pybind11 2.10 disagree on the numpy C API,
-// and converting a numpy array *into* Eigen / array_t calls a null API slot
-// (segfault). Returning Eigen results to Python is unaffected.
-py::buffer_info float64_buffer(const py::buffer& b, int ndim, const char* what) {
-  py::buffer_info info = b.request();
-  if (info.format != py::format_descriptor<double>::format() || info.ndim != ndim)
-    throw py::type_error(std::string(what) + ": expected a " + std::to_string(ndim) +
-                         "-D float64 array (use numpy.asarray(..., dtype=float))");
-  return info;
-}
-
-Eigen::Matrix3Xd trajectory_from(const py::buffer& b) {
-  const py::buffer_info info = float64_buffer(b, 2, "trajectory");
-  if (info.shape[0] != 3) throw py::value_error("trajectory: expected shape (3, N)");
-  Eigen::Matrix3Xd out(3, info.shape[1]);
-  const char* base = static_cast<const char*>(info.ptr);
-  for (py::ssize_t r = 0; r < 3; ++r)
-    for (py::ssize_t c = 0; c < info.shape[1]; ++c)
-      out(r, c) = *reinterpret_cast<const double*>(base + r * info.strides[0] + c * info.strides[1]);
-  return out;
-}
-
-struct Column {  // a strided 1-D float64 view
-  const char* base;
-  py::ssize_t stride, size;
-  double operator[](py::ssize_t i) const { return *reinterpret_cast<const double*>(base + i * stride); }
-};
-
-Column column_from(const py::buffer_info& info) {
-  return {static_cast<const char*>(info.ptr), info.strides[0], info.shape[0]};
-}
-
-}  // namespace
 
 void bind_maps(py::module_& m) {
   py::enum_<PathKind>(m, "PathKind")

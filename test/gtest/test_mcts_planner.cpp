@@ -211,21 +211,41 @@ TEST(MctsPlanner, WallTimeBudgetStopsTheSearch) {
   EXPECT_GE(d.primitive, 0);
 }
 
-TEST(MctsPlanner, FindsTheGoalFromShortFinal) {
+TEST(MctsPlanner, LandsFromAnEstablishedFinal) {
   Models m;
   sorts::PlannerConfig c;
   c.max_iterations = 300;
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
-  // 2 km out on runway 08's centreline, 10 m above the goal region: one
-  // descending primitive reaches it.
+  // 600 m out on runway 08's centreline on the 3 deg glide path, established
+  // over its 11 s of history (410 m): one primitive crosses the threshold.
+  const double h = 600.0 * std::tan(u::deg(3.0));
   const sorts::Decision d = planner.plan(
-      single(fixtures::straight_agent(1, {-2000, 0, A().field_elevation + 260.0}, 0.0, u::knots(80), 0, true)));
+      single(fixtures::straight_agent(1, {-600, 0, A().field_elevation + h}, 0.0, u::knots(80), 0, true)));
   const sorts::SearchTree& t = planner.tree();
   const int child = t.edges(0)[d.primitive].child;
   ASSERT_GE(child, 0);
   EXPECT_EQ(t.node(child).reason, sorts::TerminalReason::kGoal);
   EXPECT_NEAR(d.top.front().q, c.goal_value, 1e-6);
-  EXPECT_LT(L().spec(d.primitive).vertical_rate, 0.0);
+  EXPECT_GT(t.states(child)[0].approach.established_since, 1000.0);
+  EXPECT_LE(sorts::final_coordinates(A(), 0, t.states(child)[0].position, 0.0).along, 0.0);
+}
+
+// What the old goal box took for a landing (a sample within 200 m of the
+// centreline, 30 deg of the heading, 1.5 km out) is a cut-in: no move of the
+// first ply lands, whichever the planner tries.
+TEST(MctsPlanner, ACutInIsNoLanding) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 300;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  const Eigen::Vector3d start(-600.0, 150.0, A().field_elevation + 40.0);
+  ASSERT_TRUE(A().in_goal(0, start, u::deg(-25.0)));
+  planner.plan(single(fixtures::straight_agent(1, start, u::deg(-25.0), u::knots(80), 0, true)));
+  const sorts::SearchTree& t = planner.tree();
+  for (int a = 0; a < L().size(); ++a) {
+    const int child = t.edges(0)[a].child;
+    if (child >= 0) EXPECT_NE(t.node(child).reason, sorts::TerminalReason::kGoal) << "primitive " << a;
+  }
 }
 
 TEST(MctsPlanner, BadInputGetsAClearError) {
@@ -293,6 +313,7 @@ TEST(MctsPlanner, ClosedLoopSingleAircraftFollowsItsReferenceToTheGoal) {
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
   std::vector<Eigen::Vector3d> trace;
   std::vector<double> headings;
+  sorts::ApproachProgress approach;
   bool landed = false;
   int decisions = 0;
   for (; decisions < 60 && !landed; ++decisions) {
@@ -301,9 +322,11 @@ TEST(MctsPlanner, ClosedLoopSingleAircraftFollowsItsReferenceToTheGoal) {
     const size_t from = trace.size();
     fixtures::fly(s.agents[0], d.primitive, 10.0, &trace, &headings);
     s.time += 10.0;
-    for (size_t k = from; k < trace.size() && !landed; ++k) landed = A().in_goal(0, trace[k], headings[k]);
+    for (size_t k = from; k < trace.size() && !landed; ++k) {
+      landed = sorts::advance_approach(A(), 0, approach, trace[k], headings[k], L().spec(d.primitive).vertical_rate);
+    }
   }
-  EXPECT_TRUE(landed) << "not in runway 08's goal region after " << decisions << " decisions, at "
+  EXPECT_TRUE(landed) << "not landed on runway 08 after " << decisions << " decisions, at "
                       << s.agents[0].pose.position.transpose();
   double worst = 0.0;
   for (const auto& p : trace) worst = std::max(worst, sorts::standin::closest_point(path, p, 0.0).distance);
@@ -543,8 +566,9 @@ TEST(MctsPlanner, AnotherTreeAircraftThatLandsStopsMoving) {
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
   sorts::Situation s;
   s.agents.push_back(fixtures::straight_agent(1, {-2000, 3000, 700}, 0.0, 50.0, 0, true));
-  // On short final for 08, a descending primitive away from the goal region.
-  s.agents.push_back(fixtures::straight_agent(2, {-2000, 0, A().field_elevation + 260.0}, 0.0, u::knots(80), 0, false));
+  // Established on 08's final, 600 m out on the glide path: its first move lands.
+  s.agents.push_back(fixtures::straight_agent(2, {-600, 0, A().field_elevation + 600.0 * std::tan(u::deg(3.0))}, 0.0,
+                                              u::knots(80), 0, false));
   planner.plan(s);
   const sorts::SearchTree& t = planner.tree();
   int landed = 0;

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """rostest node: closed loop. One autonomous aircraft starts on the 10 km ring
-and flies the planner's primitives in the lockstep simulator until it is in
-the landing goal region of its runway, aligned (sorts.maps.airport in_goal, the
-same test the planner's terminal uses). Prints the track it flew."""
+and flies the planner's primitives in the lockstep simulator until it lands on
+its runway (sorts.maps.landing, the stabilised-approach definition the
+planner's terminal test and the judge use). Prints the track it flew."""
+import math
 import threading
 import time
 import unittest
@@ -11,6 +12,7 @@ import rospy
 import rostest
 
 from sorts.maps import airport as airport_model
+from sorts.maps import landing
 from sorts.msg import PlannerDecision, Traffic
 
 AIRCRAFT = 5
@@ -25,6 +27,7 @@ class ClosedLoopLanding(unittest.TestCase):
         cls.max_sim_time = float(rospy.get_param("~max_sim_time", 900.0))
         cls.lock = threading.Lock()
         cls.landed_at = None
+        cls.approach = landing.ApproachProgress()
         cls.last = None
         cls.decisions = 0
         cls.track = []
@@ -47,8 +50,9 @@ class ClosedLoopLanding(unittest.TestCase):
                 if msg.decision:
                     cls.track.append(cls.last)
                 runway = cls.airport.runway_index(cls.runway)
-                if cls.landed_at is None and cls.airport.in_goal(runway, a.position.x, a.position.y, a.position.z,
-                                                                  a.heading):
+                course = math.atan2(a.velocity.y, a.velocity.x)
+                if landing.advance_approach(cls.airport, runway, cls.approach, a.position.x, a.position.y,
+                                            a.position.z, course, a.vertical_rate) and cls.landed_at is None:
                     cls.landed_at = t
 
     def test_lands_from_the_ring(self):
@@ -63,7 +67,7 @@ class ClosedLoopLanding(unittest.TestCase):
             track = ["t=%.0f (%.0f, %.0f, %.0f)" % p for p in self.track[::3]]
             rospy.loginfo("closed loop: %d decisions; track: %s", self.decisions, "; ".join(track))
             self.assertGreater(self.decisions, 0)
-            self.assertIsNotNone(self.landed_at, "not in the goal region by sim time %s; last %s" %
+            self.assertIsNotNone(self.landed_at, "not landed by sim time %s; last %s" %
                                  (self.max_sim_time, self.last))
             print("landed after %.0f sim s, %d decisions" % (self.landed_at, self.decisions))
 

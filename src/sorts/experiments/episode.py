@@ -1,13 +1,16 @@
 """Self-play episodes without ROS: scenarios (random or from YAML) and the
 judge that decides each aircraft's outcome from the traffic pictures.
 
-Outcomes (the paper's protocol): an autonomous aircraft succeeds when it is
-in its runway's goal region aligned with the runway; it fails by loss of
-separation when it and another aircraft come closer than d horizontally
-(both fail), off-track when it leaves the boundary, or by timeout. An
-aircraft that has failed or landed leaves the episode. Scripted and human
-aircraft are traffic: they are not judged, but they can cause a loss of
-separation.
+Outcomes (the paper's protocol, with a stabilised-approach landing): an
+autonomous aircraft succeeds when it lands on its runway by the definition
+the planner uses (``sorts.maps.landing``: across the threshold after an
+unbroken established final of at least 1/4 statute mile); it fails by loss
+of separation when it and another aircraft come closer than d horizontally
+(both fail; judged before landing in the same picture, so a loss of
+separation at the moment of landing counts), off-track when it leaves the
+boundary, or by timeout. An aircraft that has failed or landed leaves the
+episode. Scripted and human aircraft are traffic: they are not judged, but
+they can cause a loss of separation.
 """
 
 import dataclasses
@@ -19,6 +22,7 @@ import numpy as np
 import yaml
 
 from sorts.experiments import metrics
+from sorts.maps import landing
 
 AUTONOMOUS, SCRIPTED, HUMAN = 0, 1, 2
 ROLES = {"autonomous": AUTONOMOUS, "scripted": SCRIPTED, "human": HUMAN}
@@ -140,6 +144,15 @@ def load_scenario(path):
     return Scenario(str(doc.get("name", path)), out, (wind + (0.0, 0.0, 0.0))[:3])
 
 
+def _course(state):
+    """Ground track of a picture's state: its velocity's direction (a crab
+    into a crosswind tracks the runway), the heading when it has none."""
+    v = state.get("velocity")
+    if v is not None and math.hypot(v[0], v[1]) > 1.0:
+        return math.atan2(v[1], v[0])
+    return float(state["heading"])
+
+
 class EpisodeJudge:
     """Decides outcomes picture by picture and keeps the tracks."""
 
@@ -153,6 +166,7 @@ class EpisodeJudge:
         for ident, r in self.runway.items():
             if r < 0:
                 raise ValueError("aircraft %d: unknown runway %r" % (ident, self.specs[ident].runway))
+        self.approach = {ident: landing.ApproachProgress() for ident in self.runway}
         self.outcome = {}          # id -> (outcome, time, detail)
         self.tracks = {}           # id -> list of (t, x, y, z)
         self.steps = {a.id: 0 for a in scenario.autonomous()}
@@ -162,7 +176,8 @@ class EpisodeJudge:
         return ident not in self.outcome
 
     def update(self, t, states, decision=False):
-        """Feed one picture (t [s], dicts with id, position, heading).
+        """Feed one picture (t [s], dicts with id, position, heading and, when
+        known, velocity (ground, [m/s]) and vertical_rate [m/s]).
         Returns the outcomes decided at this picture: [(id, outcome, detail)]."""
         if self.start_time is None:
             self.start_time = t
@@ -178,6 +193,7 @@ class EpisodeJudge:
                 self.outcome[ident] = (outcome, t, detail)
                 decided.append((ident, outcome, detail))
 
+        landed, outside = set(), set()
         for s in present:
             ident = s["id"]
             if ident not in self.runway:
@@ -185,11 +201,14 @@ class EpisodeJudge:
             x, y, z = (float(v) for v in s["position"])
             if not all(math.isfinite(v) for v in (x, y, z, s["heading"])):
                 decide(ident, "off_track", "non-finite state")
-            elif self.airport.in_goal(self.runway[ident], x, y, z, s["heading"]):
-                decide(ident, "success", "in the goal region of runway %s" % self.specs[ident].runway)
+                continue
+            if landing.advance_approach(self.airport, self.runway[ident], self.approach[ident], x, y, z,
+                                        _course(s), float(s.get("vertical_rate", 0.0))):
+                landed.add(ident)
             elif self.airport.outside_boundary(x, y, z):
-                decide(ident, "off_track", "left the %.0f km boundary" % (self.airport.boundary_radius / 1000))
-        # Loss of separation between any two aircraft still in the episode.
+                outside.add(ident)
+        # Loss of separation between any two aircraft still in the episode,
+        # before landings: landing does not excuse it.
         live = [s for s in present if self.active(s["id"]) or s["id"] not in self.runway]
         for i in range(len(live)):
             for j in range(i + 1, len(live)):
@@ -198,6 +217,11 @@ class EpisodeJudge:
                 if d < self.separation:
                     for me, other in ((a, b), (b, a)):
                         decide(me["id"], "loss_of_separation", "%.0f m from aircraft %d" % (d, other["id"]))
+        for ident in sorted(landed):
+            decide(ident, "success", "landed on runway %s after a %.2f km established final" % (
+                self.specs[ident].runway, self.approach[ident].established_since / 1000.0))
+        for ident in sorted(outside):
+            decide(ident, "off_track", "left the %.0f km boundary" % (self.airport.boundary_radius / 1000))
         if t - self.start_time >= self.max_time:
             for ident in self.runway:
                 decide(ident, "timeout", "%.0f s without landing" % (t - self.start_time))

@@ -185,7 +185,8 @@ class EpisodeManager:
             started = True
             last_t = t
             self.log.write("TRAFFIC", event_log.traffic_to_lcm(pic))
-            states = [{"id": a.id, "position": (a.position.x, a.position.y, a.position.z), "heading": a.heading}
+            states = [{"id": a.id, "position": (a.position.x, a.position.y, a.position.z), "heading": a.heading,
+                       "velocity": (a.velocity.x, a.velocity.y), "vertical_rate": a.vertical_rate}
                       for a in pic.aircraft]
             for ident, outcome, detail in judge.update(t, states, pic.decision):
                 self.event(t, outcome, ident, detail)

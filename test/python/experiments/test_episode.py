@@ -7,8 +7,21 @@ import pytest
 from sorts.experiments import episode
 
 
-def state(ident, x, y, z, heading):
-    return {"id": ident, "position": (x, y, z), "heading": heading}
+def state(ident, x, y, z, heading, velocity=None, vertical_rate=0.0):
+    s = {"id": ident, "position": (x, y, z), "heading": heading, "vertical_rate": vertical_rate}
+    if velocity is not None:
+        s["velocity"] = velocity
+    return s
+
+
+GLIDE = math.tan(math.radians(3.0))
+
+
+def on_final_26(kbtp, ident, t, start=2000.0, speed=45.0, above=0.0):
+    """Runway 26's final on the 3 deg glide path (+ above), `start` m out at t = 0, at `speed` m/s."""
+    along = start - speed * t
+    return state(ident, 1470.0 + along, 0.0, kbtp.field_elevation + GLIDE * max(along, 0.0) + above, math.pi,
+                 velocity=(-speed, 0.0), vertical_rate=-speed * GLIDE if along > 0 else 0.0)
 
 
 def test_random_scenarios_are_seeded_and_spread_on_the_ring(kbtp):
@@ -44,24 +57,42 @@ def test_landing_loss_of_separation_offtrack_and_timeout(kbtp):
     fe = kbtp.field_elevation
     sc = episode.Scenario("t", [episode.AircraftSpec(i, runway="26") for i in range(4)])
     judge = episode.EpisodeJudge(kbtp, sc, separation=500.0, max_time=100.0)
-    # 0 flies down runway 26's final (heading west) and enters its goal region at t = 10.
+    # 0 flies runway 26's final (heading west) on the glide path from 2 km out
+    # and crosses the threshold between t = 44 and 45.
     # 1 and 2 converge head-on north of the field and meet at t = 5.
     # 3 is 11 km out, flying away: it leaves the 12 km boundary at t = 11.
     decided = {}
     for t in range(0, 101):
-        states = [state(0, 4470.0 - 150.0 * t, 0.0, fe + 150.0, math.pi),
+        states = [on_final_26(kbtp, 0, t),
                   state(1, -2000.0 + 100.0 * t, 4000.0, 900.0, 0.0),
                   state(2, 2000.0 - 100.0 * t, 4000.0, 900.0, math.pi),
                   state(3, 735.0 + 11000.0 + 100.0 * t, 0.0, 900.0, 0.0)]
         for ident, outcome, _ in judge.update(float(t), states, decision=(t % 10 == 0)):
             decided[ident] = (outcome, t)
-    assert decided[0] == ("success", 10)   # along distance 1500 m before the threshold
+    assert decided[0] == ("success", 45)   # the first picture past the threshold
     assert decided[1] == ("loss_of_separation", 18) and decided[2] == ("loss_of_separation", 18)
     assert decided[3] == ("off_track", 11)   # 11000 m + 100 m/s past 12 km
     assert judge.done()
     rows = {r["aircraft"]: r for r in judge.rows()}
-    assert rows[0]["steps"] == 2 and rows[0]["time_s"] == 10.0
-    assert rows[1]["closest_approach_m"] < 500.0
+    assert rows[0]["steps"] == 5 and rows[0]["time_s"] == 45.0
+    assert "2.00 km established final" in rows[0]["detail"]
+
+
+def test_a_cut_in_does_not_land_and_separation_is_judged_before_landing(kbtp):
+    sc = episode.Scenario("t", [episode.AircraftSpec(0, runway="26"), episode.AircraftSpec(1, runway="26"),
+                                episode.AircraftSpec(9, role=episode.SCRIPTED)])
+    judge = episode.EpisodeJudge(kbtp, sc, separation=500.0, max_time=200.0)
+    decided = {}
+    for t in range(0, 60):
+        # 0 passes 150 m above the field down the centreline: inside the old goal box, never landed.
+        # 1 crosses the threshold at t = 45, the very picture in which it comes within 500 m of the
+        # traffic (9) waiting over the runway: that is a loss of separation, not a landing.
+        states = [on_final_26(kbtp, 0, t, start=3000.0, above=150.0 - GLIDE * 3000.0),
+                  on_final_26(kbtp, 1, t), state(9, 955.0, 0.0, kbtp.field_elevation, math.pi)]
+        for ident, outcome, _ in judge.update(float(t), states):
+            decided.setdefault(ident, (outcome, t))
+    assert 0 not in decided
+    assert decided[1] == ("loss_of_separation", 45)
 
 
 def test_scripted_traffic_causes_loss_of_separation_but_is_not_judged(kbtp):
