@@ -326,12 +326,12 @@ TEST(MctsPlanner, ClosedLoopSingleAircraftFollowsItsReferenceToTheGoal) {
       landed = sorts::advance_approach(A(), 0, approach, trace[k], headings[k], L().spec(d.primitive).vertical_rate);
     }
   }
+  std::ostringstream flown;  // every 10 s: position, heading
+  for (size_t k = 0; k < trace.size(); k += 10) flown << "  " << trace[k].transpose() << "  " << headings[k] << "\n";
   EXPECT_TRUE(landed) << "not landed on runway 08 after " << decisions << " decisions, at "
-                      << s.agents[0].pose.position.transpose();
+                      << s.agents[0].pose.position.transpose() << "; flew:\n" << flown.str();
   double worst = 0.0;
   for (const auto& p : trace) worst = std::max(worst, sorts::standin::closest_point(path, p, 0.0).distance);
-  std::ostringstream flown;
-  for (size_t k = 0; k < trace.size(); k += 10) flown << "  " << trace[k].transpose() << "\n";
   EXPECT_LT(worst, 1000.0) << "strayed from the reference path:\n" << flown.str();
 }
 
