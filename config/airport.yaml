@@ -49,7 +49,8 @@ airport:
     cross_track_m: 30.0             # funnel half-width at the threshold: runway half-width + ADS-B noise
     cross_track_per_m: 0.05         # its widening per metre out (~3 deg): 80 m at 1 km out
     course_tolerance_deg: 15.0      # ground track vs runway heading (the FAA's stabilised-approach
-                                    # criteria: "on the correct track", AC 120-71B; real finals <= 11 deg)
+                                    # criteria: "on the correct track", AC 120-71B); on the real finals
+                                    # the worst 1 Hz sample of each is 11 deg off (median; ADS-B noise)
     glide_path_deg: 3.0             # AIM 2-1-2: visual glide slope indicators, 3 deg
     above_glide_path_m: 60.0        # ~200 ft above it at most ("on the correct flight path": high
                                     # passes do not land)

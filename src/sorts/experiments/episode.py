@@ -5,9 +5,10 @@ Outcomes (the paper's protocol, with a stabilised-approach landing): an
 autonomous aircraft succeeds when it lands on its runway by the definition
 the planner uses (``sorts.maps.landing``: across the threshold after an
 unbroken established final of at least 1/4 statute mile); it fails by loss
-of separation when it and another aircraft come closer than d horizontally
-(both fail; judged before landing in the same picture, so a loss of
-separation at the moment of landing counts), off-track when it leaves the
+of separation when it and another aircraft come closer than d horizontally,
+at a picture or between two (both flying straight between them; both fail;
+judged before landing in the same picture, so a loss of separation at the
+moment of landing counts), off-track when it leaves the
 boundary, or by timeout. An aircraft that has failed or landed leaves the
 episode. Scripted and human aircraft are traffic: they are not judged, but
 they can cause a loss of separation.
@@ -167,6 +168,7 @@ class EpisodeJudge:
             if r < 0:
                 raise ValueError("aircraft %d: unknown runway %r" % (ident, self.specs[ident].runway))
         self.approach = {ident: landing.ApproachProgress() for ident in self.runway}
+        self.previous = {}         # id -> (t, x, y) at the last picture
         self.outcome = {}          # id -> (outcome, time, detail)
         self.tracks = {}           # id -> list of (t, x, y, z)
         self.steps = {a.id: 0 for a in scenario.autonomous()}
@@ -174,6 +176,15 @@ class EpisodeJudge:
 
     def active(self, ident):
         return ident not in self.outcome
+
+    def _closest_since_last_picture(self, a, b):
+        """Horizontal distance of a and b now, or their closest approach since
+        the last picture when both were in it."""
+        now = np.subtract(a["position"][:2], b["position"][:2])
+        pa, pb = self.previous.get(a["id"]), self.previous.get(b["id"])
+        if pa is None or pb is None or pa[0] != pb[0]:
+            return float(np.hypot(*now))
+        return float(metrics.segment_closest(np.subtract(pa[1:], pb[1:]), now))
 
     def update(self, t, states, decision=False):
         """Feed one picture (t [s], dicts with id, position, heading and, when
@@ -208,15 +219,17 @@ class EpisodeJudge:
             elif self.airport.outside_boundary(x, y, z):
                 outside.add(ident)
         # Loss of separation between any two aircraft still in the episode,
-        # before landings: landing does not excuse it.
+        # before landings (landing does not excuse it), at this picture and
+        # since the last one (both flying straight between them).
         live = [s for s in present if self.active(s["id"]) or s["id"] not in self.runway]
         for i in range(len(live)):
             for j in range(i + 1, len(live)):
                 a, b = live[i], live[j]
-                d = math.hypot(a["position"][0] - b["position"][0], a["position"][1] - b["position"][1])
+                d = self._closest_since_last_picture(a, b)
                 if d < self.separation:
                     for me, other in ((a, b), (b, a)):
                         decide(me["id"], "loss_of_separation", "%.0f m from aircraft %d" % (d, other["id"]))
+        self.previous = {s["id"]: (t, s["position"][0], s["position"][1]) for s in present}
         for ident in sorted(landed):
             decide(ident, "success", "landed on runway %s after a %.2f km established final" % (
                 self.specs[ident].runway, self.approach[ident].established_since / 1000.0))

@@ -3,7 +3,9 @@
 Definitions (also in the README):
 
 * closest approach of an aircraft: the smallest horizontal distance to any
-  other aircraft at the same instant while both were in the episode [m];
+  other aircraft while both were in the episode [m], at the shared instants
+  and between them (both flying straight between consecutive samples: the
+  closest point of their relative motion, ``segment_closest``);
 * time below d: seconds during which that distance was below the separation d;
 * reference error (successful aircraft only), two variants:
   - ``closest``: the mean, over the executed 1 Hz samples, of the horizontal
@@ -23,37 +25,72 @@ import math
 import numpy as np
 
 
-def pairwise_horizontal(tracks):
-    """Tracks {id: (t (N,), xyz (N, 3))} sampled on shared instants ->
-    (times (T,), ids, horizontal distances (T, n, n) [m]); NaN where either
-    aircraft is absent, and on the diagonal."""
+def segment_closest(r0, r1):
+    """Smallest |r0 + u (r1 - r0)| over u in [0, 1], elementwise over the
+    leading axes of relative positions r0, r1 (..., 2): how close two
+    aircraft come between two shared samples when both fly straight."""
+    r0, r1 = np.asarray(r0, dtype=float), np.asarray(r1, dtype=float)
+    dr = r1 - r0
+    dd = np.sum(dr * dr, axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = np.clip(np.where(dd > 0.0, -np.sum(r0 * dr, axis=-1) / np.where(dd > 0.0, dd, 1.0), 0.0), 0.0, 1.0)
+    closest = r0 + u[..., None] * dr
+    return np.sqrt(np.sum(closest * closest, axis=-1))
+
+
+def _relative_positions(tracks):
+    """(times (T,), ids, horizontal relative positions (T, n, n, 2) [m]) of
+    tracks {id: (t (N,), xyz (N, 3))} on their shared instants; NaN where
+    either aircraft is absent."""
     ids = sorted(tracks)
     times = np.unique(np.concatenate([np.asarray(tracks[i][0], dtype=float) for i in ids])) if ids else np.zeros(0)
     pos = np.full((len(times), len(ids), 2), np.nan)
     for k, i in enumerate(ids):
         t, xyz = tracks[i]
-        idx = np.searchsorted(times, np.asarray(t, dtype=float))
-        pos[idx, k] = np.asarray(xyz, dtype=float)[:, :2]
-    diff = pos[:, :, None, :] - pos[:, None, :, :]
+        pos[np.searchsorted(times, np.asarray(t, dtype=float)), k] = np.asarray(xyz, dtype=float)[:, :2]
+    return times, ids, pos[:, :, None, :] - pos[:, None, :, :]
+
+
+def pairwise_horizontal(tracks):
+    """Tracks {id: (t (N,), xyz (N, 3))} sampled on shared instants ->
+    (times (T,), ids, horizontal distances (T, n, n) [m]); NaN where either
+    aircraft is absent, and on the diagonal."""
+    times, ids, diff = _relative_positions(tracks)
     dist = np.sqrt(np.sum(diff * diff, axis=-1))
     for k in range(len(ids)):
         dist[:, k, k] = np.nan
     return times, ids, dist
 
 
+def pairwise_closest_between(tracks):
+    """Like pairwise_horizontal, for the spans between consecutive shared
+    instants: (T - 1, n, n) closest horizontal distances [m] (segment_closest),
+    NaN where either aircraft misses an end of the span."""
+    times, ids, diff = _relative_positions(tracks)
+    between = segment_closest(diff[:-1], diff[1:]) if len(times) > 1 else np.zeros((0, len(ids), len(ids)))
+    for k in range(len(ids)):
+        between[:, k, k] = np.nan
+    return between
+
+
 def separation_figures(tracks, separation):
-    """{id: {"closest_approach_m", "time_below_d_s"}} over shared instants.
-    Time below d counts the sample interval (the median spacing of the
-    instants) for every instant whose nearest other aircraft is closer than d."""
+    """{id: {"closest_approach_m", "time_below_d_s"}}: the closest approach
+    at and between shared instants; time below d counts the sample interval
+    (the median spacing of the instants) for every instant whose nearest
+    other aircraft is closer than d."""
     times, ids, dist = pairwise_horizontal(tracks)
+    between = pairwise_closest_between(tracks)
     dt = float(np.median(np.diff(times))) if len(times) > 1 else 0.0
     out = {}
     for k, i in enumerate(ids):
         with np.errstate(invalid="ignore"):
             nearest = np.nanmin(np.where(np.isnan(dist[:, k, :]), np.inf, dist[:, k, :]), axis=1)
+            spans = np.where(np.isnan(between[:, k, :]), np.inf, between[:, k, :]).min(axis=1) if len(between) else []
+        closest = min([float(v) for v in nearest if np.isfinite(v)] + [float(v) for v in spans if np.isfinite(v)],
+                      default=None)
         nearest = nearest[np.isfinite(nearest)]
         # None when it never shared the sky with anyone.
-        out[i] = {"closest_approach_m": float(nearest.min()) if len(nearest) else None,
+        out[i] = {"closest_approach_m": closest,
                   "time_below_d_s": float(np.sum(nearest < separation) * dt)}
     return out
 

@@ -95,6 +95,17 @@ def test_a_cut_in_does_not_land_and_separation_is_judged_before_landing(kbtp):
     assert decided[1] == ("loss_of_separation", 45)
 
 
+def test_separation_is_judged_between_pictures(kbtp):
+    # Passing 490 m apart between two pictures 2 s apart, 500.1 m at both pictures.
+    sc = episode.Scenario("t", [episode.AircraftSpec(0), episode.AircraftSpec(1)])
+    judge = episode.EpisodeJudge(kbtp, sc, separation=500.0, max_time=100.0)
+    assert judge.update(0.0, [state(0, -50.0, 5490.0, 900.0, 0.0), state(1, 50.0, 5000.0, 900.0, math.pi)]) == []
+    out = judge.update(2.0, [state(0, 50.0, 5490.0, 900.0, 0.0), state(1, -50.0, 5000.0, 900.0, math.pi)])
+    assert out == [(0, "loss_of_separation", "490 m from aircraft 1"), (1, "loss_of_separation", "490 m from aircraft 0")]
+    rows = {r["aircraft"]: r for r in judge.rows()}
+    assert rows[0]["closest_approach_m"] == pytest.approx(490.0)
+
+
 def test_scripted_traffic_causes_loss_of_separation_but_is_not_judged(kbtp):
     sc = episode.Scenario("t", [episode.AircraftSpec(0), episode.AircraftSpec(9, role=episode.SCRIPTED)])
     judge = episode.EpisodeJudge(kbtp, sc, max_time=50.0)

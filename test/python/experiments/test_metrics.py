@@ -1,4 +1,6 @@
 """Self-play metrics on hand-made tracks with known answers."""
+import math
+
 import numpy as np
 import pytest
 
@@ -19,6 +21,22 @@ def test_closest_approach_and_time_below_d():
     assert fig[2]["closest_approach_m"] == pytest.approx(300.0)
     # Horizontal distance below 500 m while |dx| < 400 m: dx = 200 |t - 50| < 400 -> t in (48, 52).
     assert fig[1]["time_below_d_s"] == pytest.approx(3.0)
+
+
+def test_the_closest_approach_between_samples_counts():
+    # Passing 490 m apart, sampled every 2 s at +-100 m of the closest point:
+    # 500.1 m at the samples, 490 m between them.
+    t = np.array([0.0, 2.0])
+    tracks = {1: straight(t, -50, 490, 50, 0), 2: straight(t, 50, 0, -50, 0)}
+    dist = metrics.pairwise_horizontal(tracks)[2]
+    assert np.nanmin(dist) == pytest.approx(math.hypot(100.0, 490.0))
+    fig = metrics.separation_figures(tracks, separation=500.0)
+    assert fig[1]["closest_approach_m"] == pytest.approx(490.0)
+    assert fig[1]["time_below_d_s"] == 0.0   # no sample below d
+    assert metrics.segment_closest([3.0, 4.0], [3.0, 4.0]) == pytest.approx(5.0)   # no relative motion
+    assert metrics.segment_closest([-1.0, 1.0], [-2.0, 1.0]) == pytest.approx(math.sqrt(2.0))   # moving apart
+    np.testing.assert_allclose(metrics.segment_closest([[-10.0, 3.0], [0.0, 7.0]], [[10.0, 3.0], [5.0, 7.0]]),
+                               [3.0, 7.0])
 
 
 def test_an_aircraft_that_left_is_not_compared():
