@@ -3,7 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "sorts/units.h"
 
 namespace sorts {
 
@@ -33,15 +32,9 @@ int Airport::entry_index(const std::string& entry_name) const {
 }
 
 bool Airport::in_goal(int runway, const Eigen::Vector3d& position, double heading) const {
-  const Runway& rwy = runways.at(static_cast<size_t>(runway));
-  const Eigen::Vector2d d = rwy.direction();
-  const Eigen::Vector2d rel = position.head<2>() - rwy.threshold;
-  const double along = -rel.dot(d);  // positive before the threshold, on the approach side
-  const double cross = std::abs(d.x() * rel.y() - d.y() * rel.x());
-  const double agl = position.z() - field_elevation;
-  const double heading_error = std::abs(units::wrap_angle(heading - rwy.landing_heading));
-  return along >= goal.along_min && along <= goal.along_max && cross <= goal.cross_max &&
-         agl >= goal.agl_min && agl <= goal.agl_max && heading_error <= goal.heading_tolerance;
+  const FinalCoordinates c = final_coordinates(*this, runway, position, heading);
+  return c.along >= goal.along_min && c.along <= goal.along_max && std::abs(c.cross) <= goal.cross_max &&
+         c.height >= goal.agl_min && c.height <= goal.agl_max && std::abs(c.course_error) <= goal.heading_tolerance;
 }
 
 bool Airport::outside_boundary(const Eigen::Vector3d& position) const {

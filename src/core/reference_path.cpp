@@ -79,6 +79,14 @@ double mean_closest(const ReferencePath& path, const Samples& traj) {
   return sum / n;
 }
 
+// The point at arc length s on the segment ending at vertex i (the first
+// vertex with arc length > s): ReferencePath::at and at_forward share it.
+Eigen::Vector3d point_before_vertex(const ReferencePath& path, int i, double s) {
+  const double seg = path.arc_length(i) - path.arc_length(i - 1);
+  const double t = seg > 0.0 ? (s - path.arc_length(i - 1)) / seg : 0.0;
+  return path.points.col(i - 1) + t * (path.points.col(i) - path.points.col(i - 1));
+}
+
 // ReferencePath::at(s) for a non-decreasing sequence of s: the vertex search
 // resumes at `vertex` (the last answer) instead of bisecting the whole path.
 // Same segment, same arithmetic, so the same point as at(s).
@@ -89,9 +97,7 @@ Eigen::Vector3d at_forward(const ReferencePath& path, double s, int& vertex) {
   int i = vertex;
   while (i < m && path.arc_length(i) <= s) ++i;  // first vertex with arc length > s
   vertex = i;
-  const double seg = path.arc_length(i) - path.arc_length(i - 1);
-  const double t = seg > 0.0 ? (s - path.arc_length(i - 1)) / seg : 0.0;
-  return path.points.col(i - 1) + t * (path.points.col(i) - path.points.col(i - 1));
+  return point_before_vertex(path, i, s);
 }
 
 // The aligned walk from traj(0)'s projection onto the path (arc length s0
@@ -207,9 +213,7 @@ Eigen::Vector3d ReferencePath::at(double s) const {
   // First vertex with arc length > s; the segment before it holds s.
   const double* begin = arc_length.data();
   const int i = static_cast<int>(std::upper_bound(begin, begin + m, s) - begin);
-  const double seg = arc_length(i) - arc_length(i - 1);
-  const double t = seg > 0.0 ? (s - arc_length(i - 1)) / seg : 0.0;
-  return points.col(i - 1) + t * (points.col(i) - points.col(i - 1));
+  return point_before_vertex(*this, i, s);
 }
 
 PathProjection closest_point(const ReferencePath& path, const Eigen::Vector3d& p) {

@@ -83,14 +83,11 @@ def separation_figures(tracks, separation):
     dt = float(np.median(np.diff(times))) if len(times) > 1 else 0.0
     out = {}
     for k, i in enumerate(ids):
-        with np.errstate(invalid="ignore"):
-            nearest = np.nanmin(np.where(np.isnan(dist[:, k, :]), np.inf, dist[:, k, :]), axis=1)
-            spans = np.where(np.isnan(between[:, k, :]), np.inf, between[:, k, :]).min(axis=1) if len(between) else []
-        closest = min([float(v) for v in nearest if np.isfinite(v)] + [float(v) for v in spans if np.isfinite(v)],
-                      default=None)
-        nearest = nearest[np.isfinite(nearest)]
+        nearest = np.where(np.isnan(dist[:, k, :]), np.inf, dist[:, k, :]).min(axis=1, initial=np.inf)
+        spans = np.where(np.isnan(between[:, k, :]), np.inf, between[:, k, :])
+        closest = min(nearest.min(initial=np.inf), spans.min(initial=np.inf))
         # None when it never shared the sky with anyone.
-        out[i] = {"closest_approach_m": closest,
+        out[i] = {"closest_approach_m": float(closest) if np.isfinite(closest) else None,
                   "time_below_d_s": float(np.sum(nearest < separation) * dt)}
     return out
 

@@ -66,20 +66,18 @@ def _node_arrays(i, node):
 def node_seed(seed, node):
     """A 63-bit seed from the service's seed and everything a node says (its
     tracks as the float32 the message carries, the mover, goals, wind)."""
-    h = hashlib.blake2b(digest_size=8)
-    h.update(int(seed).to_bytes(8, "little", signed=True))
-    h.update(np.asarray(node.positions, dtype=np.float32).tobytes())
-    h.update(np.array([node.ego_index, node.num_agents, node.num_steps], dtype=np.int64).tobytes())
-    g = node.goals if isinstance(node.goals, bytes) else np.asarray(node.goals, dtype=np.int8).tobytes()
-    h.update(g)
-    h.update(np.asarray(node.wind, dtype=np.float32).tobytes())
-    return int.from_bytes(h.digest(), "little") & 0x7FFF_FFFF_FFFF_FFFF
+    a, t = int(node.num_agents), int(node.num_steps)
+    goal_codes = np.frombuffer(node.goals, dtype=np.int8) if isinstance(node.goals, bytes) else node.goals
+    return _row_seeds(seed, np.asarray(node.positions, dtype=np.float64).reshape(1, a, t, 3),
+                      np.asarray(goal_codes, dtype=np.int64).reshape(1, a),
+                      np.asarray(node.wind, dtype=np.float64).reshape(1, 2), [int(node.ego_index)])[0]
 
 
 def _row_seeds(seed, pos, g, wind, ego_index):
-    """node_seed of every node of a uniform request, from its arrays (the
-    same bytes hashed: float32 tracks, int64 mover and shape, int8 goals,
-    float32 wind), without converting each message's lists again."""
+    """node_seed of every node of a uniform request, from its arrays
+    (positions (B, A, T, 3), goals (B, A), wind (B, 2), movers (B,)): a
+    blake2b of the seed, the float32 tracks, the int64 mover and shape, the
+    int8 goals and the float32 wind."""
     n, a, t = pos.shape[:3]
     pos32 = pos.reshape(n, -1).astype(np.float32)
     g8 = g.astype(np.int8)

@@ -302,21 +302,20 @@ class FlightSimNode:
     # ---- commands ------------------------------------------------------------
     def on_command(self, msg):
         with self.lock:
-            if self.mode == "lockstep" and msg.mode == AircraftCommand.MODE_PRIMITIVE and not (
-                    self.accepting and msg.decision_stamp == self.pending_stamp):
-                # Applied late, it would act at a step that depends on timing.
-                if msg.aircraft_id in self.late:
-                    self.late[msg.aircraft_id] += 1
+            if self.mode == "lockstep" and msg.mode == AircraftCommand.MODE_PRIMITIVE:
+                if msg.aircraft_id not in self.sim.aircraft:
+                    # Its aircraft left (landed, failed, reset) while it planned, or
+                    # at this very picture: nothing to fly.
+                    rospy.logdebug("flight_sim: answer for aircraft %d, which has left", msg.aircraft_id)
+                    return
+                if not (self.accepting and msg.decision_stamp == self.pending_stamp):
+                    # Applied late, it would act at a step that depends on timing.
+                    if msg.aircraft_id in self.late:
+                        self.late[msg.aircraft_id] += 1
                     rospy.logwarn_throttle(2.0, "flight_sim: refused a late answer from aircraft %d (for the picture "
                                                 "at %.1f s; now %.1f s)" % (msg.aircraft_id,
                                                                           msg.decision_stamp.to_sec(), self.sim.time))
-                else:  # its aircraft left (landed, failed, reset) while it planned: nothing to fly
-                    rospy.logdebug("flight_sim: answer for aircraft %d, which has left", msg.aircraft_id)
-                return
-            if self.mode == "lockstep" and msg.aircraft_id not in self.sim.aircraft:
-                # Answered in time, but the judge removed its aircraft at this very picture (landed or failed).
-                rospy.logdebug("flight_sim: answer for aircraft %d, which has left", msg.aircraft_id)
-                return
+                    return
             if msg.mode == AircraftCommand.MODE_PRIMITIVE:
                 ok, reason = self.sim.command_primitive(msg.aircraft_id, msg.primitive_id)
             elif msg.mode == AircraftCommand.MODE_SETPOINTS:
