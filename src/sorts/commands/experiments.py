@@ -41,9 +41,9 @@ def _cmd_experiments_merge(args):
 def _cmd_report(args):
     from sorts.experiments import report
 
-    text, png = report.write(args.dirs, args.out)
+    text, png = report.write(args.dirs, args.out, real=args.real)
     print(text)
-    print("wrote %s and %s" % (args.out, png))
+    print("wrote %s, %s and %s" % (args.out, png, report.json_path(args.out)))
     return 0
 
 
@@ -108,7 +108,10 @@ def add_commands(sub):
     rpt = sub.add_parser("report", help="the paper's self-play table and bar charts from experiment folders")
     rpt.add_argument("dirs", nargs="+", help="folders holding metrics.json (or folders of such folders)")
     rpt.add_argument("--out", type=arguments.output_file, default="out/report.md",
-                     help="markdown file (a PNG goes beside it)")
+                     help="markdown file (a PNG and a JSON file of every figure go beside it)")
+    rpt.add_argument("--real", metavar="DIR",
+                     help="folder of real arrivals arrival_from_<DIR>_to_<RWY>.csv (x_km,y_km,z_km, 1 Hz): adds "
+                          "the distance to them and their own figures as a reference row")
     rpt.set_defaults(func=_cmd_report)
 
     exp_sub = arguments.command_group(sub, "experiments", "the self-play sweep (planners x aircraft counts)")

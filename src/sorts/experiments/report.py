@@ -1,7 +1,10 @@
-"""`sorts report DIR...`: the paper's self-play table (agents x algorithm:
-success, loss of separation, timeout, reference error) from experiment
-folders, beside the paper's published figures, plus bar charts with 95 %
-intervals."""
+"""`sorts report DIR... [--real DIR]`: the paper's self-play table (agents x
+algorithm: success, loss of separation, timeout, reference error) from
+experiment folders, beside the paper's published figures, with how the
+landings were flown (sorts.experiments.pattern_conformance) and, given the
+real pilots' arrivals, how far the landings lie from them and the same
+figures for the real arrivals as a reference row; plus bar charts with 95 %
+intervals (PNG) and every figure as JSON beside the markdown."""
 
 import json
 import os
@@ -9,6 +12,11 @@ import os
 # Published self-play figures (Navarro, Patrikar et al., Table III) that this
 # project quotes: SoRTS success rate [%] by number of aircraft. Others: n/a.
 PAPER = {("sorts", 2): {"success": 96.5}, ("sorts", 3): {"success": 89.7}, ("sorts", 4): {"success": 71.0}}
+
+COLUMNS = ("agents", "algorithm", "episodes", "success %", "LS %", "timeout %", "off-track %", "RE km (closest)",
+           "RE km (index-aligned)", "to real arrival km (median / p90)", "flew downwind % (pattern entries)",
+           "established final km (median)", "final < 0.5 km %", "downwind alt. dev. m (median)",
+           "crossed field low %", "paper success %")
 
 
 def load(dirs):
@@ -42,22 +50,84 @@ def _km(entry):
     return "%.2f [%.2f, %.2f]" % (entry["value"], lo, hi)
 
 
-def table(results):
-    """The paper's layout plus how the landings were flown (sorts.experiments.pattern_conformance;
-    n/a for folders without tracks)."""
-    lines = ["| agents | algorithm | episodes | success % | LS % | timeout % | off-track % | RE km (closest) "
-             "| RE km (index-aligned) | flew downwind % | final km (median) | paper success % |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+def _median(entry, fmt):
+    if entry is None or entry.get("median") is None:
+        return "n/a"
+    return fmt % entry["median"]
+
+
+def _median_p90(entry):
+    if entry is None or entry.get("median") is None:
+        return "n/a"
+    return "%.2f / %.2f" % (entry["median"], entry["p90"])
+
+
+def _approach_cells(approach, distance):
+    """The landing columns of one row; `distance` the distance cell."""
+    return [distance, _pct(approach.get("flew_downwind")), _median(approach.get("established_final_km"), "%.2f"),
+            _pct(approach.get("established_final_short")), _median(approach.get("downwind_altitude_dev_m"), "%.0f"),
+            _pct(approach.get("crossed_field_low"))]
+
+
+def _row(cells):
+    return "| " + " | ".join(cells) + " |"
+
+
+def table(results, reference=None):
+    """The paper's layout plus how the landings were flown and their distance
+    to the real arrivals (`m["_approach"]`, pattern_conformance.summarise;
+    n/a for folders without tracks), then the real pilots' row when
+    `reference` (pattern_conformance.reference_row) is given."""
+    lines = [_row(COLUMNS), _row(["---"] * len(COLUMNS))]
     for m in results:
         paper = PAPER.get((m["planner"], m["agents"]), {}).get("success")
         approach = m.get("_approach") or {}
-        median = approach.get("final_km_median")
-        lines.append("| %d | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-            m["agents"], m["planner"], m["episodes"], _pct(m["success_rate"]), _pct(m["los_rate"]),
-            _pct(m["timeout_rate"]), _pct(m["offtrack_rate"]), _km(m.get("reference_error_km")),
-            _km(m.get("reference_error_aligned_km")), _pct(approach.get("flew_downwind")),
-            "%.2f" % median if median is not None else "n/a", "%.1f" % paper if paper is not None else "n/a"))
+        lines.append(_row(
+            ["%d" % m["agents"], m["planner"], "%d" % m["episodes"], _pct(m["success_rate"]), _pct(m["los_rate"]),
+             _pct(m["timeout_rate"]), _pct(m["offtrack_rate"]), _km(m.get("reference_error_km")),
+             _km(m.get("reference_error_aligned_km"))]
+            + _approach_cells(approach, _median_p90(approach.get("real_distance_km")))
+            + ["%.1f" % paper if paper is not None else "n/a"]))
+    if reference is not None:
+        # Not an experiment: no outcomes, no reference path; its distance to
+        # itself is 0 by definition, so it is not shown.
+        lines.append(_row(["-", "real pilots (TrajAir, %d arrival%s)" % (reference["landed"], "" if reference["landed"] == 1 else "s")] + ["-"] * 7
+                          + _approach_cells(reference, "-") + ["-"]))
     return "\n".join(lines)
+
+
+def notes(results, reference=None, real_dir=None):
+    """The lines under the table: what the columns mean, why a column is n/a."""
+    out = ["LS: loss of separation; RE: reference error of successful aircraft. The landing columns are over "
+           "successful aircraft (README, \"Metrics\"): to real arrival: mean horizontal distance, within 4 km of "
+           "the field, to the real pilots' arrival from the same entry direction to the same runway (median / "
+           "p90 over aircraft); flew downwind: 20 s or more on a downwind leg, over entries that are not "
+           "straight-ins; established final: the stabilised-approach landing's established run before the "
+           "threshold; downwind alt. dev.: mean |altitude - pattern altitude| on the downwind; crossed field "
+           "low: crossed the runway's centreline (more than 45 deg to it, within 500 m of the runway's ends) "
+           "below pattern altitude + 500 ft before the final. Intervals are 95 % (Wilson for rates, t for "
+           "means)."]
+    if real_dir is None:
+        out.append("To real arrival: n/a, no real tracks given (`sorts report ... --real DIR`, DIR holding "
+                   "arrival_from_<DIR>_to_<RWY>.csv).")
+    else:
+        out.append("Real arrivals: %s%s." % (real_dir, "" if reference is None else
+                                             "; their row is each real arrival judged like the landings "
+                                             "(tracks that end before the threshold continued to it)"))
+    for m in results:
+        a = m.get("_approach")
+        if a is None:
+            out.append("%s: no tracks of successful aircraft, landing columns n/a." % m["_dir"])
+        elif a["lands_by_definition"] < a["landed"]:
+            out.append("%s: %d of %d successful tracks do not land by the stabilised-approach definition "
+                       "(runs judged by the older goal region end before the threshold): no established final "
+                       "for them." % (
+                           m["_dir"], a["landed"] - a["lands_by_definition"], a["landed"]))
+        if a is not None and real_dir is not None and a["real_distance_km"]["n"] < a["landed"]:
+            out.append("%s: %d of %d successful aircraft without a distance to the real arrival (no real arrival "
+                       "for their entry and runway, or no sample within 4 km)." % (
+                           m["_dir"], a["landed"] - a["real_distance_km"]["n"], a["landed"]))
+    return out
 
 
 def bars(results, png):
@@ -101,21 +171,38 @@ def bars(results, png):
     plt.close(fig)
 
 
-def write(dirs, out_md):
+def json_path(out_md):
+    """Where write() puts the figures as JSON: beside the markdown, .json."""
+    return os.path.splitext(out_md)[0] + ".json"
+
+
+def write(dirs, out_md, real=None):
+    """The report of experiment folders `dirs` into `out_md` (markdown), a PNG
+    and a JSON file beside it; `real`: a folder of real arrivals
+    (arrival_from_<DIR>_to_<RWY>.csv) or None. A bad `real` folder raises
+    (FileNotFoundError, ValueError) before anything is written. Returns
+    (markdown text, PNG path)."""
     from sorts.maps import airport
     from sorts.experiments import pattern_conformance
 
-    results = load(dirs)
     model = airport.load()
+    arrivals = pattern_conformance.load_real_arrivals(model, real) if real is not None else None
+    results = load(dirs)
     for m in results:
-        m["_approach"] = pattern_conformance.summarise(model, m["_dir"])
-    text = "# Self-play results\n\n" + table(results) + "\n\nLS: loss of separation; RE: reference error of " \
-           "successful aircraft; flew downwind: successful aircraft with 20 s or more on a downwind leg; final: " \
-           "how far before the threshold they were established on final for good (README, \"Metrics\"). " \
-           "Intervals are 95 % (Wilson for rates, t for means).\n"
+        m["_approach"] = pattern_conformance.summarise(model, m["_dir"], arrivals, per_aircraft=True)
+    reference = pattern_conformance.reference_row(model, arrivals, per_track=True) if arrivals else None
+    text = ("# Self-play results\n\n" + table(results, reference) + "\n\n"
+            + "\n".join(notes(results, reference, real)) + "\n")
     os.makedirs(os.path.dirname(os.path.abspath(out_md)), exist_ok=True)
     with open(out_md, "w") as f:
         f.write(text)
+    folders = []
+    for m in results:
+        entry = {k: v for k, v in m.items() if not k.startswith("_")}
+        entry.update({"dir": m["_dir"], "approach": m["_approach"]})
+        folders.append(entry)
+    with open(json_path(out_md), "w") as f:
+        json.dump({"folders": folders, "real_dir": real, "real_pilots": reference}, f, indent=1, sort_keys=True)
     png = os.path.splitext(out_md)[0] + ".png"
     bars(results, png)
     return text, png

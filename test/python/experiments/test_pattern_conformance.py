@@ -1,86 +1,216 @@
-"""How a landing was flown, on hand-made tracks: a rectangular pattern, a
-cut onto a short final, a long straight-in, and a folder of results."""
+"""How a landing was flown, on hand-made tracks with known answers: a
+rectangular pattern at pattern altitude, the same with a low midfield
+crossing, a straight-in, a cut onto a short final, the distance to a real
+polyline, a folder of results, and the real TrajAir arrivals as a reference."""
+import math
+import os
+
 import numpy as np
 import pytest
 
 from sorts.experiments import pattern_conformance as pc
 from sorts.experiments import results
+from sorts.paths import reference_dir
 from test_results import CONFIG, rows
 
-SPEED = 50.0  # [m/s], sampled at 1 Hz as the experiments write tracks
+SPEED = 50.0   # [m/s], sampled at 1 Hz as the experiments write tracks
+R26_X = 1470.0  # runway 26 threshold, map frame; runway 26 lands towards -x, its pattern is south (y < 0)
 
 
 def fly(points, speed=SPEED):
-    """(t, xy) along a polyline at constant speed, one sample a second."""
+    """(t, xyz) along a 3D polyline at constant ground speed, one sample a
+    second; altitude interpolated along the horizontal path."""
     points = np.asarray(points, float)
-    seg = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    seg = np.linalg.norm(np.diff(points[:, :2], axis=0), axis=1)
     s = np.r_[0.0, np.cumsum(seg)]
-    at = np.arange(0.0, s[-1], speed)
-    xy = np.c_[np.interp(at, s, points[:, 0]), np.interp(at, s, points[:, 1])]
-    return at / speed, xy
+    at = np.arange(0.0, s[-1] + 1e-9, speed)
+    xyz = np.column_stack([np.interp(at, s, points[:, k]) for k in range(3)])
+    return at / speed, xyz
 
 
-def test_a_rectangular_pattern_flies_downwind_and_a_long_final(kbtp):
+def pattern_26(kbtp, downwind_z=None, before=()):
+    """Runway 26's left pattern: a 45 deg entry (from the SW) to a downwind
+    1.4 km south at pattern altitude (or `downwind_z` MSL), base 2.53 km past
+    the threshold, descending, and a final of 2.53 km down to the threshold,
+    then 300 m along the runway. `before`: points flown first."""
+    pat = kbtp.pattern_altitude_msl()
+    dz = pat if downwind_z is None else downwind_z
+    field = kbtp.field_elevation
+    return fly(list(before) + [(-1500.0, -2900.0, pat), (0.0, -1400.0, dz), (4000.0, -1400.0, dz),
+                               (4000.0, 0.0, field + 150.0), (R26_X, 0.0, field), (R26_X - 300.0, 0.0, field)])
+
+
+def straight_in_26(kbtp, out_m=4000.0, y=0.0):
+    """A straight-in to 26 on the 3 deg glide path from `out_m` out, `y` off the centreline."""
+    field = kbtp.field_elevation
+    return fly([(R26_X + out_m, y, field + out_m * math.tan(math.radians(3.0))), (R26_X, y, field),
+                (R26_X - 300.0, y, field)])
+
+
+def test_a_pattern_at_pattern_altitude_flies_downwind_and_a_long_established_final(kbtp):
     r = kbtp.runway_index("26")
-    legs = kbtp.pattern_legs(r)
-    t, xy = fly([legs.entry_start, legs.downwind_entry, legs.base_start, legs.final_start, legs.threshold])
-    a = pc.approach(kbtp, r, t, xy)
-    downwind_m = np.linalg.norm(np.asarray(legs.base_start) - np.asarray(legs.downwind_entry))
-    assert a.flew_downwind
-    # The part of the downwind abeam the runway (give or take 1 km) counts.
-    assert 0.5 * downwind_m / SPEED <= a.downwind_s <= downwind_m / SPEED + 1
-    final_m = np.linalg.norm(np.asarray(legs.final_start) - np.asarray(legs.threshold))
-    # The first 1 Hz step after the base-to-final corner cuts across it.
-    assert final_m - 2 * SPEED - 1 <= a.final_m <= final_m
+    a = pc.approach(kbtp, r, *pattern_26(kbtp), entry="SW")
+    assert a.lands and not a.straight_in
+    # The downwind abeam the runway give or take 1 km: x from 0 to 1470 + 1000 m.
+    assert a.flew_downwind and 2470.0 / SPEED - 3 <= a.downwind_s <= 2470.0 / SPEED + 1
+    assert a.downwind_altitude_dev_m == pytest.approx(0.0, abs=1.0)
+    # Established from a sample or two after the base-to-final corner (1 Hz course differences).
+    assert 2530.0 - 3 * SPEED <= a.established_final_m <= 2530.0
+    assert not a.crossed_field_low
+    assert a.real_distance_m is None  # no real arrival given
+    # 100 m below pattern altitude on the downwind: the deviation says so.
+    low = pc.approach(kbtp, r, *pattern_26(kbtp, downwind_z=kbtp.pattern_altitude_msl() - 100.0), entry="SW")
+    assert low.downwind_altitude_dev_m == pytest.approx(100.0, abs=1.0)
 
 
-def test_a_cut_onto_a_short_final_is_told_apart(kbtp):
+def test_crossing_midfield_below_pattern_altitude_plus_500_ft_is_low(kbtp):
     r = kbtp.runway_index("26")
-    rwy = kbtp.runways[r]
-    d, n = np.asarray(rwy.direction()), np.asarray(rwy.pattern_normal())
-    thr = np.asarray(rwy.threshold)
+    pat = kbtp.pattern_altitude_msl()
+
+    def crossing(x, z):
+        # From the north, across the centreline at x, heading south, then round to the entry.
+        return pc.approach(kbtp, r, *pattern_26(kbtp, before=[(x, 3000.0, z), (x, -2600.0, z)]), entry="N")
+
+    assert crossing(735.0, pat).crossed_field_low  # midfield at pattern altitude
+    assert crossing(735.0, pat + 100.0).crossed_field_low  # 100 m above it: still below + 152 m
+    assert not crossing(735.0, pat + 200.0).crossed_field_low  # AC 90-66C's 500 ft above: not low
+    assert not crossing(R26_X + 2000.0, pat).crossed_field_low  # 2 km past the runway's end: not the field
+    _, xyz = pattern_26(kbtp, before=[(735.0, 3000.0, pat - 50.0), (735.0, -2600.0, pat - 50.0)])
+    points = pc.low_crossings(kbtp, r, xyz)
+    # One crossing, where and as low as it was flown (along past the 26 threshold).
+    assert len(points) == 1
+    assert points[0, 0] == pytest.approx(R26_X - 735.0, abs=1.0) and points[0, 2] == pytest.approx(pat - 50.0)
+
+
+def test_a_straight_in_is_no_pattern_entry_and_its_final_is_no_crossing(kbtp):
+    r26, r08 = kbtp.runway_index("26"), kbtp.runway_index("08")
+    # The entry sector behind the final approach course only: E for 26, W for 08.
+    assert [e.name for e in kbtp.entry_directions if pc.is_straight_in(kbtp, r26, e.name)] == ["E"]
+    assert [e.name for e in kbtp.entry_directions if pc.is_straight_in(kbtp, r08, e.name)] == ["W"]
+    assert pc.is_straight_in(kbtp, r26, "XX") is None
+    a = pc.approach(kbtp, r26, *straight_in_26(kbtp), entry="E")
+    assert a.straight_in and a.lands and not a.flew_downwind and a.downwind_s == 0.0
+    assert a.downwind_altitude_dev_m is None
+    assert a.established_final_m == pytest.approx(4000.0, abs=SPEED)
+    # Weaving over the runway across its centreline at 27 deg is no crossing
+    # of the field; at 72 deg every pass is.
+    shallow = np.array([(-400.0 + 400.0 * k, 100.0 * (-1) ** k, 450.0) for k in range(7)])
+    steep = np.array([(-400.0 + 200.0 * k, 300.0 * (-1) ** k, 450.0) for k in range(13)])
+    assert len(pc.low_crossings(kbtp, r26, shallow)) == 0
+    assert len(pc.low_crossings(kbtp, r26, steep)) == 12
+    assert len(pc.low_crossings(kbtp, r26, steep, before=4)) == 3  # steps that end before sample 4
+
+
+def test_a_cut_onto_a_short_final_does_not_land_by_the_definition(kbtp):
+    r = kbtp.runway_index("26")
+    field = kbtp.field_elevation
+    glide = math.tan(math.radians(3.0))
     # From 4 km out on the pattern side, 35 degrees to the centreline, joining it 300 m out.
-    join = thr - 300.0 * d
-    start = join - 4000.0 * (np.cos(np.radians(35)) * d - np.sin(np.radians(35)) * n)
-    a = pc.approach(kbtp, r, *fly([start, join, thr]))
-    assert not a.flew_downwind and a.downwind_s == 0.0
-    assert a.final_m < 400.0
-    # A straight-in from 6 km out is no downwind, but a long final.
-    b = pc.approach(kbtp, r, *fly([thr - 6000.0 * d, thr]))
-    assert not b.flew_downwind and b.final_m == pytest.approx(6000.0, abs=SPEED + 1)
+    start = (R26_X + 300.0 + 4000.0 * math.cos(math.radians(35)), -4000.0 * math.sin(math.radians(35)), field + 250)
+    a = pc.approach(kbtp, r, *fly([start, (R26_X + 300.0, 0.0, field + 300.0 * glide), (R26_X, 0.0, field),
+                                   (R26_X - 300.0, 0.0, field)]), entry="SE")
+    assert not a.lands and a.established_final_m is None
+    assert not a.flew_downwind
+    t, xyz = straight_in_26(kbtp)
+    assert pc.approach(kbtp, r, t[:1], xyz[:1]) is None  # one sample: no approach to judge
 
 
-def test_a_track_that_ends_as_it_enters_the_goal_keeps_its_final(kbtp):
-    # Aligned from 3 km out; the last 1 Hz step, into the goal region, still
-    # shows the end of a correction 35 degrees off the runway heading.
-    r = kbtp.runway_index("26")
-    rwy = kbtp.runways[r]
-    d, n = np.asarray(rwy.direction()), np.asarray(rwy.pattern_normal())
-    thr = np.asarray(rwy.threshold)
-    t, xy = fly([thr - 3000.0 * d, thr - 1300.0 * d])
-    last = xy[-1] + SPEED * (np.cos(np.radians(35)) * d + np.sin(np.radians(35)) * n)
-    t, xy = np.r_[t, t[-1] + 1.0], np.vstack([xy, last])
-    a = pc.approach(kbtp, r, t, xy)
-    assert a.final_m == pytest.approx(3000.0, abs=SPEED + 1)
-    assert pc.approach(kbtp, r, t[:1], xy[:1]) is None  # one sample: no approach to judge
+def test_distance_to_the_real_arrival_is_to_its_segments_within_4_km(kbtp):
+    # The real track: two vertices 9 km apart along y = 0, so the nearest
+    # vertex is kilometres away while the nearest point is 300 m.
+    real = np.array([[-4000.0, 0.0], [5000.0, 0.0]])
+    # 300 m to the left of it near the field, far off it outside 4 km.
+    _, xyz = fly([(-6000.0, 2000.0, 700.0), (-3500.0, 300.0, 700.0), (5000.0, 300.0, 700.0)])
+    assert pc.real_distance_m(kbtp, xyz, real) == pytest.approx(300.0, abs=1e-6)
+    assert pc.real_distance_m(kbtp, xyz + [0.0, 700.0, 0.0], real) == pytest.approx(1000.0, abs=1e-6)
+    assert pc.real_distance_m(kbtp, np.array([[20000.0, 0.0, 700.0]]), real) is None  # nothing within 4 km
+
+
+def write_folder(folder, kbtp):
+    """An experiment folder in the real format: episode 0 with a pattern
+    entry from the SW, a straight-in from the E, and an aircraft that lost
+    separation (not counted); metrics.json written."""
+    store = results.ResultStore(str(folder), CONFIG)
+    episode = rows(0, ["success", "success", "loss_of_separation"])
+    for row, entry in zip(episode, ("SW", "E", "N")):
+        row["entry"] = entry
+    store.add_episode(episode)
+    tracks = {0: pattern_26(kbtp), 1: straight_in_26(kbtp), 2: straight_in_26(kbtp, y=900.0)}
+    results.write_tracks_csv(store.episode_path(0, "_tracks.csv"), 0,
+                             {i: [(ti, *p) for ti, p in zip(*tr)] for i, tr in tracks.items()},
+                             {0: "autonomous", 1: "autonomous", 2: "autonomous"})
+    store.metrics()
+    return store
+
+
+def write_real(folder, offset_m=300.0):
+    """A real-arrivals folder: from the E to 26, the centreline `offset_m` to the north, in km."""
+    os.makedirs(str(folder), exist_ok=True)
+    x = np.arange(R26_X + 9000.0, R26_X - 300.0, -SPEED)
+    with open(os.path.join(str(folder), "arrival_from_E_to_26.csv"), "w") as f:
+        f.write("x_km,y_km,z_km\n")
+        for xi in x:
+            f.write("%.5f,%.5f,%.5f\n" % (xi / 1e3, offset_m / 1e3, 0.7))
+    return str(folder)
 
 
 def test_summarise_reads_an_experiment_folder(tmp_path, kbtp):
-    r = kbtp.runway_index("26")
-    legs = kbtp.pattern_legs(r)
-    thr = np.asarray(kbtp.runways[r].threshold)
-    d = np.asarray(kbtp.runways[r].direction())
-    store = results.ResultStore(str(tmp_path), CONFIG)
-    store.add_episode(rows(0, ["success", "success", "loss_of_separation"]))
-    tracks = {0: fly([legs.entry_start, legs.downwind_entry, legs.base_start, legs.final_start, legs.threshold]),
-              1: fly([thr - 6000.0 * d, thr]),
-              2: fly([thr - 9000.0 * d, thr - 8000.0 * d])}
-    results.write_tracks_csv(store.episode_path(0, "_tracks.csv"), 0,
-                             {i: [(ti, x, y, 600.0) for ti, (x, y) in zip(*tr)] for i, tr in tracks.items()},
-                             {0: "autonomous", 1: "autonomous", 2: "autonomous"})
-    s = pc.summarise(kbtp, str(tmp_path))
-    assert s["landed"] == 2  # the aircraft that lost separation does not count
-    assert s["flew_downwind"]["value"] == pytest.approx(0.5)
-    assert s["final_km_median"] == pytest.approx(0.5 * (6.0 + np.linalg.norm(
-        np.asarray(legs.final_start) - thr) / 1e3), abs=0.1)
+    write_folder(tmp_path / "run", kbtp)
+    real = pc.load_real_arrivals(kbtp, write_real(tmp_path / "real"))
+    s = pc.summarise(kbtp, str(tmp_path / "run"), real, per_aircraft=True)
+    assert s["landed"] == 2 and s["lands_by_definition"] == 2  # the aircraft that lost separation does not count
+    assert s["straight_in"] == 1
+    # The downwind share is over the pattern entry only: the straight-in neither helps nor hurts.
+    assert s["flew_downwind"] == pytest.approx({"value": 1.0, "ci95": s["flew_downwind"]["ci95"], "count": 1, "n": 1})
+    assert s["established_final_km"]["median"] == pytest.approx(0.5 * (2.53 + 4.0), abs=0.1)
+    assert s["established_final_short"]["count"] == 0
+    assert s["crossed_field_low"]["value"] == 0.0
+    # Only the straight-in has a real arrival (E to 26), 300 m beside its track.
+    assert s["real_distance_km"]["n"] == 1 and s["real_distance_km"]["median"] == pytest.approx(0.30, abs=1e-3)
+    assert [a["real_distance_m"] is None for a in s["aircraft"]] == [True, False]
+    without = pc.summarise(kbtp, str(tmp_path / "run"))
+    assert without["real_distance_km"]["n"] == 0 and without["flew_downwind"] == s["flew_downwind"]
     assert pc.summarise(kbtp, str(tmp_path / "empty")) is None
+
+
+def test_bad_real_folders_are_refused_with_the_file_named(tmp_path, kbtp):
+    with pytest.raises(FileNotFoundError, match="not a folder"):
+        pc.load_real_arrivals(kbtp, str(tmp_path / "missing"))
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(FileNotFoundError, match="no arrival_from"):
+        pc.load_real_arrivals(kbtp, str(tmp_path / "empty"))
+    for name, text, message in (("arrival_from_E_to_26.csv", "x_km,y_km,z_km\n1,2,abc\n", "arrival_from_E_to_26"),
+                                ("arrival_from_E_to_26.csv", "x_km,y_km,z_km\n", "arrival_from_E_to_26"),
+                                ("arrival_from_E_to_26.csv", "x_m,y_m,z_m\n1,2,3\n4,5,6\n", "header"),
+                                ("arrival_from_QQ_to_26.csv", "x_km,y_km,z_km\n1,2,3\n4,5,6\n", "DIR one of")):
+        bad = tmp_path / ("bad_" + str(abs(hash((name, text)))))
+        bad.mkdir()
+        (bad / name).write_text(text)
+        with pytest.raises(ValueError, match=message):
+            pc.load_real_arrivals(kbtp, str(bad))
+
+
+@pytest.fixture(scope="module")
+def real_arrivals(kbtp):
+    ref = reference_dir()
+    folder = ref and os.path.join(ref, "trajair_paths")
+    if not folder or not os.path.isdir(folder):
+        pytest.skip("shared reference tracks not found (../shared/reference/trajair_paths or $SORTS_REFERENCE_DIR)")
+    return pc.load_real_arrivals(kbtp, folder)
+
+
+def test_the_real_arrivals_reference_row(kbtp, real_arrivals):
+    ref = pc.reference_row(kbtp, real_arrivals, per_track=True)
+    assert ref["landed"] == 16 and ref["lands_by_definition"] == 16  # recorded=True continues the short ones
+    straight = sorted(t["track"] for t in ref["tracks"] if t["straight_in"])
+    assert straight == ["arrival_from_E_to_26", "arrival_from_W_to_08"]
+    assert ref["flew_downwind"]["n"] == 14
+    # Real pilots mostly fly a downwind from a pattern entry, and long finals.
+    assert ref["flew_downwind"]["value"] >= 0.7
+    assert 1.0 <= ref["established_final_km"]["median"] <= 2.5
+    assert ref["established_final_km"]["p10"] >= kbtp.landing.min_established / 1e3 - 1e-9
+    # The distance of a real arrival to itself is not measured (0 by definition).
+    assert ref["real_distance_km"]["n"] == 0
+    # Measured against itself the distance would be 0: the polyline distance has no bias.
+    a = real_arrivals[("NE", kbtp.runway_index("26"))]
+    assert pc.real_distance_m(kbtp, a.xyz, a.judged) == pytest.approx(0.0, abs=1e-6)

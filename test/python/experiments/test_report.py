@@ -1,0 +1,87 @@
+"""`sorts report` end to end on a small experiment folder in the real format:
+with real arrivals (distance column and the real pilots' row), without them
+(what the configuration alone gives), and with bad real folders (an error
+message and exit status 1, nothing written)."""
+import json
+
+import pytest
+
+from sorts import cli
+from test_pattern_conformance import write_folder, write_real
+
+
+def cells(text, first):
+    """The cells of the table row whose second cell is `first`."""
+    for line in text.splitlines():
+        parts = [c.strip() for c in line.strip().strip("|").split("|")]
+        if line.startswith("|") and len(parts) > 1 and parts[1] == first:
+            return parts
+    raise AssertionError("no row %r in\n%s" % (first, text))
+
+
+def header(text):
+    return [c.strip() for c in text.splitlines()[2].strip().strip("|").split("|")]
+
+
+def column(text, row, name):
+    return cells(text, row)[header(text).index(name)]
+
+
+@pytest.fixture
+def run(tmp_path, kbtp):
+    write_folder(tmp_path / "sweep" / "sorts_2", kbtp)
+    return tmp_path / "sweep"
+
+
+def test_report_with_real_arrivals_adds_the_distance_and_the_real_pilots_row(tmp_path, run, capsys):
+    real = write_real(tmp_path / "real")
+    out = tmp_path / "out" / "report.md"
+    assert cli.main(["report", str(run), "--out", str(out), "--real", real]) == 0
+    text = out.read_text()
+    assert text in capsys.readouterr().out  # the table goes to the console as well
+    distance = "to real arrival km (median / p90)"
+    # One of the two landings has a real arrival for its pair, 300 m off.
+    assert column(text, "sorts", distance) == "0.30 / 0.30"
+    assert column(text, "sorts", "flew downwind % (pattern entries)").startswith("100.0 [")
+    assert column(text, "sorts", "crossed field low %").startswith("0.0 [")
+    assert column(text, "sorts", "success %").startswith("66.7 [")  # the table's own columns stay
+    # The real pilots' row: no distance to itself, its own figures (the fake
+    # real arrival flies 300 m beside the centreline, so it does not land).
+    assert column(text, "real pilots (TrajAir, 1 arrival)", distance) == "-"
+    assert column(text, "real pilots (TrajAir, 1 arrival)", "established final km (median)") == "n/a"
+    assert "1 of 2 successful aircraft without a distance to the real arrival" in text
+    figures = json.loads((tmp_path / "out" / "report.json").read_text())
+    (folder,) = figures["folders"]
+    assert folder["planner"] == "sorts" and folder["agents"] == 2
+    assert folder["approach"]["real_distance_km"]["median"] == pytest.approx(0.30, abs=1e-3)
+    assert folder["approach"]["established_final_km"]["n"] == 2
+    assert figures["real_pilots"]["landed"] == 1 and figures["real_dir"] == real
+    assert (tmp_path / "out" / "report.png").stat().st_size > 5000
+
+
+def test_report_without_real_arrivals_fills_what_needs_none(tmp_path, run):
+    out = tmp_path / "report.md"
+    assert cli.main(["report", str(run), "--out", str(out)]) == 0
+    text = out.read_text()
+    assert column(text, "sorts", "to real arrival km (median / p90)") == "n/a"
+    assert "no real tracks given" in text
+    assert "real pilots (TrajAir" not in text  # no reference row
+    assert column(text, "sorts", "flew downwind % (pattern entries)").startswith("100.0 [")
+    assert float(column(text, "sorts", "established final km (median)")) == pytest.approx(3.2, abs=0.1)
+    assert column(text, "sorts", "downwind alt. dev. m (median)") == "0"
+    assert json.loads((tmp_path / "report.json").read_text())["real_pilots"] is None
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda d: d / "missing", "is not a folder"),
+    (lambda d: d.mkdir() or d, "holds no arrival_from"),
+    (lambda d: d.mkdir() or (d / "arrival_from_E_to_26.csv").write_text("x_km,y_km,z_km\n1,2\n") and d,
+     "arrival_from_E_to_26.csv"),
+])
+def test_a_bad_real_folder_is_an_error_message_not_a_traceback(tmp_path, run, capsys, make, message):
+    real = make(tmp_path / "real")
+    out = tmp_path / "bad" / "report.md"
+    assert cli.main(["report", str(run), "--out", str(out), "--real", str(real)]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("sorts: error: real tracks: ") and message in err and "Traceback" not in err
+    assert not out.exists()
