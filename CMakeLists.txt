@@ -33,6 +33,7 @@ add_service_files(FILES
   IntentQuery.srv
   SpawnAircraft.srv
   RemoveAircraft.srv
+  LandAircraft.srv
   ResetSimulation.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 # dynamic_reconfigure for the planner node (c1, c2, budget, separation).
@@ -71,6 +72,8 @@ add_library(sorts_core STATIC
   src/core/config_yaml.cpp
   src/core/yaml_document.cpp
   src/core/reference_path.cpp
+  src/core/pattern_circuit.cpp
+  src/core/landing_sequence.cpp
   src/core/cost_map.cpp
   src/core/situation.cpp
   src/core/trajectory.cpp
@@ -205,6 +208,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/planner_input.test)
   add_rostest(test/rostest/closed_loop_landing.test)
   add_rostest(test/rostest/self_play_pair.test)
+  add_rostest(test/rostest/converging_final.test)
   add_rostest(test/rostest/self_play_four.test)
   add_rostest(test/rostest/self_play_scripted.test)
   add_rostest(test/rostest/intent_service.test)

@@ -56,6 +56,18 @@ airport:
                                     # passes do not land)
     height_min_m: -150.0            # ADS-B (baro) altitudes of real tracks read up to ~130 m low
     max_climb_mps: 1.5              # descending or level (~300 ft/min: ADS-B's 25 ft altitude steps)
+
+  # After landing an aircraft rolls out and stays traffic until it turns off
+  # the runway: meanwhile the runway (and its reciprocal) is occupied, and an
+  # aircraft that lands on it is a runway conflict (AIM 4-3-2: land only
+  # once the preceding aircraft has cleared the runway; AC 90-66C: do not
+  # land while it is occupied). The simulator rolls it out along the
+  # centreline, decelerating evenly to exit_speed_mps over occupancy_s.
+  runway_use:
+    occupancy_s: 40.0               # touchdown to clear of the runway: 30-50 s for light singles
+                                    # (FAA runway occupancy time studies of small aircraft)
+    exit_speed_mps: 8.0             # ~15 kt at a taxiway turn-off
+    strip_half_width_m: 60.0        # runway 08/26 is 100 ft wide; its safety area 120 ft either side
   runways:
     - name: "08"
       threshold_m: [0.0, 0.0]

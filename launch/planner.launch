@@ -16,6 +16,12 @@
   <arg name="intent_deadline_ms" default="500.0" doc="longest wait for one batched intent call"/>
   <arg name="intent_wait_s" default="30.0" doc="at start-up, wait this long for the intent service (0: do not wait)"/>
   <arg name="reference_temperature" default="100.0" doc="p_r kernel temperature [m]"/>
+  <arg name="reference_vertical_weight" default="4.0"
+       doc="how much more an altitude error counts than a horizontal one in p_r's distance"/>
+  <arg name="reference_circuit_temperature" default="50.0"
+       doc="p_r kernel temperature while the pattern circuit guides (base, final, after a missed landing) [m]"/>
+  <arg name="reference_circuit_zone" default="2500.0"
+       doc="the last metres of the arrival path (and after its end) guided by the runway's pattern circuit [m]; 0: never"/>
   <arg name="wind" default="[0.0, 0.0]" doc="wind [x, y] in map, m/s (intent queries, cost-map layer)"/>
   <arg name="tree_markers" default="false" doc="publish the ego's explored futures on /planner_tree_markers"/>
   <arg name="planner_config" default="$(find sorts)/config/planner.yaml"/>
@@ -38,6 +44,9 @@
       <param name="intent/deadline_ms" value="$(arg intent_deadline_ms)"/>
       <param name="intent/wait_s" value="$(arg intent_wait_s)"/>
       <param name="reference/temperature_m" value="$(arg reference_temperature)"/>
+      <param name="reference/circuit_zone_m" value="$(arg reference_circuit_zone)"/>
+      <param name="reference/vertical_weight" value="$(arg reference_vertical_weight)"/>
+      <param name="reference/circuit_temperature_m" value="$(arg reference_circuit_temperature)"/>
       <rosparam param="wind" subst_value="true">$(arg wind)</rosparam>
       <param name="tree_markers" value="$(arg tree_markers)"/>
     </node>

@@ -18,3 +18,5 @@ float64 airspeed               # true airspeed along the flight path [m/s]
 float64 bank                   # bank angle [rad]; positive banks into a left (counter-clockwise)
                                # turn, so yaw rate = g * tan(bank) / horizontal airspeed [rad/s]
 float64 vertical_rate          # rate of climb [m/s], positive up
+bool on_runway                 # landed and rolling out: traffic that takes no commands and keeps the
+                               # runway occupied until it turns off (then it leaves the picture)

@@ -28,6 +28,16 @@ struct PatternGeometry {
   double entry_leg = 2000.0;        // [m] 45-degree entry leg
 };
 
+// A landed aircraft stays on the runway, as traffic, until it turns off: the
+// runway is occupied meanwhile and nobody may land on it (see
+// config/airport.yaml, `runway_use`).
+struct RunwayUse {
+  double occupancy = 40.0;         // [s] from crossing the gate to clear of the runway
+  double exit_speed = 8.0;         // [m/s] ground speed at the turn-off
+  double strip_half_width = 60.0;  // [m] this close to the centreline, between the ends (with the same
+                                   // margin beyond them), an aircraft is on the runway
+};
+
 struct Runway {
   std::string name;
   Eigen::Vector2d threshold = Eigen::Vector2d::Zero();  // [m]
@@ -66,6 +76,7 @@ struct Airport {
   PatternGeometry pattern;
   GoalRegion goal;        // where reference paths end (their labelling)
   LandingCriteria landing;  // when an aircraft has landed (planner and judge)
+  RunwayUse runway_use;     // how long a landed aircraft occupies its runway
   std::vector<Runway> runways;
   std::vector<EntryDirection> entry_directions;
 
@@ -77,6 +88,11 @@ struct Airport {
   // Is an aircraft at `position` with `heading` in the landing goal region of
   // runway `runway`, aligned with it? Throws std::out_of_range for a bad index.
   bool in_goal(int runway, const Eigen::Vector3d& position, double heading) const;
+  // Is a point on runway `runway`'s strip (RunwayUse::strip_half_width)?
+  // Throws std::out_of_range for a bad index.
+  bool on_runway(int runway, const Eigen::Vector2d& xy) const;
+  // Do two runway indices name the same strip (a runway and its reciprocal)?
+  bool same_strip(int a, int b) const;
   // Has it left the off-track boundary?
   bool outside_boundary(const Eigen::Vector3d& position) const;
   // The point on the spawn ring at `bearing`.

@@ -17,8 +17,17 @@
 //
 // Terminal states: the ego landing on its runway (goal_value; sorts/landing.h:
 // the threshold crossed after an unbroken established final of 1/4 mile, the
-// judge's definition, so a cut-in is no landing), loss of separation (a node whose every successor is pruned:
-// collision_value for all), the ego leaving the boundary (boundary_value).
+// judge's definition, so a cut-in is no landing), the ego landing while the
+// runway is occupied (a runway conflict: collision_value), loss of separation
+// (a node whose every successor is pruned: collision_value for all), the ego
+// leaving the boundary (boundary_value).
+// The runway is occupied by aircraft on it in the picture (AgentInput::
+// landed_at) and by tree agents that landed earlier on the same path, each
+// for Airport::runway_use.occupancy; and it is kept for the aircraft ahead in
+// the landing sequence (sorts/landing_sequence.h: nearer to touchdown along
+// the pattern circuit) until they are expected to have landed and cleared
+// it, so two aircraft never both count on the other to give way. Aircraft on the runway are never tree
+// agents: they roll on at constant velocity until they turn off.
 // Other tree agents that land or leave stop moving and stop constraining.
 //
 // The decision is the root action with the most visits. The tree is reset
@@ -33,6 +42,7 @@
 
 #include "sorts/airport.h"
 #include "sorts/evaluators.h"
+#include "sorts/landing_sequence.h"
 #include "sorts/primitive_library.h"
 #include "sorts/search_tree.h"
 #include "sorts/separation.h"
@@ -164,6 +174,12 @@ class MctsPlanner {
   // Edges, pruning, p_r; queues the node for p_theta. False when every successor is pruned.
   bool expand(int node);
   void collect_moves(int node);
+  // Until when `runway` is occupied for tree agent `lander` on the path to a
+  // node with these tree-agent states: aircraft on it in the picture, the
+  // other tree agents that landed on its strip, and the aircraft ahead of it
+  // in the landing sequence until they are expected to have landed and
+  // cleared it.
+  double occupied_until(const AgentNodeState* states, int lander, int runway) const;
   void build_obstacles(int node, int mover);
   // Where situation agent i is at `time` on the path to current_node_ (real
   // track before the root, tree moves or predictions after it).
@@ -195,6 +211,10 @@ class MctsPlanner {
   double root_time_ = 0.0;
   // Non-tree agents' predicted motion: [other][step][x|y|z][sample].
   std::vector<double> other_samples_;
+  std::vector<double> other_gone_at_;   // per other agent: when it turns off the runway (+inf: flying)
+  std::vector<double> runway_free_at_;  // per runway: when the aircraft on it in the picture have left it
+  std::vector<ReferencePath> circuits_;  // per runway: its pattern circuit (the landing sequence's yardstick)
+  LandingSequence sequence_;             // of this decision's picture
   // Per situation agent: history at dt, oldest first, extended backwards to
   // the intent model's length.
   std::vector<std::vector<Eigen::Vector3d>> histories_;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <unordered_map>
+#include <vector>
 
 #include "sorts/airport.h"
 #include "sorts/cost_map.h"
@@ -58,12 +59,37 @@ class CostMapValueModel : public ValueModel {
 // path of the agent's goal runway that passes closest to its current
 // position (other aircraft: their entry direction is unknown, the nearest
 // arrival path is the most plausible one they fly).
+//
+// Phase: with an airport, the last circuit_zone metres of an arrival path
+// (base and final) and everything after its end (a missed landing, a go-
+// around) are guided by the runway's pattern circuit instead
+// (sorts/pattern_circuit.h): an aircraft that is past the end of its
+// arrival path without having landed is led around the pattern to a final
+// on the glide path, rather than back to the path's last point.
 class PathReferenceModel : public ReferenceModel {
  public:
   static constexpr double kDefaultTemperature = 100.0;  // [m]
+  static constexpr double kDefaultCircuitZone = 2500.0;  // [m] of an arrival path's end
+  // What the planner node flies with (~reference/vertical_weight): a pilot holds
+  // pattern altitude within 100 ft and the glide path tighter still, but strays
+  // 300 m sideways at ease. The model itself defaults to 1 (plain 3D distance).
+  static constexpr double kPilotVerticalWeight = 4.0;
 
   // Throws std::invalid_argument for a non-positive or non-finite temperature.
   PathReferenceModel(const ReferencePathSet& paths, double temperature = kDefaultTemperature);
+  // With the runways' pattern circuits (see above); circuit_zone 0: never.
+  PathReferenceModel(const ReferencePathSet& paths, const Airport& airport, double temperature = kDefaultTemperature,
+                     double circuit_zone = kDefaultCircuitZone);
+  // How much more an altitude error counts than a horizontal one in d_a
+  // (mean_aligned_distance's vertical_weight); 1 by default. Throws
+  // std::invalid_argument for a non-positive or non-finite weight.
+  void set_vertical_weight(double weight);
+  // The kernel temperature while the circuit guides (base, final, after a
+  // missed landing); the general temperature until set. Throws
+  // std::invalid_argument like set_temperature.
+  void set_circuit_temperature(double temperature);
+  double circuit_temperature() const { return circuit_temperature_; }
+  double vertical_weight() const { return vertical_weight_; }
 
   // The path (index into the set) an agent follows; throws
   // std::out_of_range for an index outside the set.
@@ -79,9 +105,16 @@ class PathReferenceModel : public ReferenceModel {
   // Throws std::out_of_range when the agent has no path (see path_for).
   void distribution(const AgentKey& agent, const Pose& start, const SuccessorTrajectories& successors,
                     Eigen::Ref<Eigen::ArrayXd> out) const override;
+  // The path that guides `agent` at `position`: its arrival path, or its
+  // runway's circuit in the circuit zone (nullptr when it has none).
+  const ReferencePath* guiding_path(const AgentKey& agent, const Eigen::Vector3d& position) const;
 
  private:
   const ReferencePathSet& paths_;
+  std::vector<ReferencePath> circuits_;  // per runway index; empty without an airport
+  double circuit_zone_ = 0.0;
+  double vertical_weight_ = 1.0;
+  double circuit_temperature_ = kDefaultTemperature;
   double temperature_;
   std::unordered_map<int, int> by_agent_;
 };

@@ -74,19 +74,25 @@ double mean_closest_distance(const ReferencePath& path, const Eigen::Ref<const E
 // to sample k), clamped at the path's end. Unlike mean_closest_distance it
 // also penalises flying the path backwards; it is the resolution-free form of
 // comparing index by index with a path sampled at the trajectory's speed.
-double mean_aligned_distance(const ReferencePath& path, const Eigen::Ref<const Eigen::Matrix3Xd>& trajectory);
+// vertical_weight scales each sample's altitude difference before its norm
+// (the walk's arc lengths stay 3D Euclidean): > 1 makes height errors count
+// more than the same horizontal ones, as they do to a pilot on the pattern.
+double mean_aligned_distance(const ReferencePath& path, const Eigen::Ref<const Eigen::Matrix3Xd>& trajectory,
+                             double vertical_weight = 1.0);
 
 // The same two distances for primitive `row` of placed successors (the
 // planner's layout: one row per primitive in x, y, z), without copying it
 // into a 3 x N matrix; and for every row at once into `out` (resized only
 // when its size differs from the number of primitives).
 double mean_closest_distance(const ReferencePath& path, const SuccessorTrajectories& successors, int row);
-double mean_aligned_distance(const ReferencePath& path, const SuccessorTrajectories& successors, int row);
+double mean_aligned_distance(const ReferencePath& path, const SuccessorTrajectories& successors, int row,
+                             double vertical_weight = 1.0);
 void mean_closest_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out);
-void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out);
+void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out,
+                            double vertical_weight = 1.0);
 // The same into `out` of exactly one entry per primitive (std::invalid_argument otherwise).
 void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectories& successors,
-                            Eigen::Ref<Eigen::ArrayXd> out);
+                            Eigen::Ref<Eigen::ArrayXd> out, double vertical_weight = 1.0);
 
 // All paths of a file, looked up by integer (kind, runway, direction):
 // names are resolved to the airport's indices once, at load time.

@@ -25,7 +25,9 @@ namespace sorts {
 // Most aircraft one tree can expand ("all aircraft in the tree" is limited by it).
 constexpr int kMaxTreeAgents = 8;
 
-enum class AgentStatus : uint8_t { kFlying = 0, kReachedGoal = 1, kLeftBoundary = 2 };
+// kRunwayConflict: it landed while the runway was occupied (a failure; it
+// stops like a landed agent).
+enum class AgentStatus : uint8_t { kFlying = 0, kReachedGoal = 1, kLeftBoundary = 2, kRunwayConflict = 3 };
 
 // One tree agent's state in a node.
 struct AgentNodeState {
@@ -36,6 +38,7 @@ struct AgentNodeState {
   int16_t steps = 0;           // primitives flown since the root; its time is root time + steps * duration
   AgentStatus status = AgentStatus::kFlying;
   ApproachProgress approach;   // its established final so far (kReachedGoal: it landed)
+  double landed_at = 0.0;      // [s] sim time it landed (kReachedGoal): it occupies the runway after
 };
 
 struct Edge {
@@ -52,11 +55,13 @@ struct Edge {
 enum class NodeKind : uint8_t {
   kOpen = 0,      // evaluated, has an edge block, selectable
   kPending = 1,   // created, waiting for its intent prior in the current batch
-  kTerminal = 2,  // goal, boundary, or loss of separation (every successor pruned)
+  kTerminal = 2,  // goal, boundary, runway conflict, or loss of separation (every successor pruned)
   kHorizon = 3,   // at the depth limit: keeps returning its value
 };
 
-enum class TerminalReason : uint8_t { kNone = 0, kGoal = 1, kBoundary = 2, kLossOfSeparation = 3 };
+enum class TerminalReason : uint8_t {
+  kNone = 0, kGoal = 1, kBoundary = 2, kLossOfSeparation = 3, kRunwayConflict = 4
+};
 
 struct Node {
   int32_t parent = -1;

@@ -3,6 +3,8 @@
 // the roscpp node fills it from sorts/Traffic.
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,14 @@ struct AgentInput {
   std::vector<Eigen::Vector3d> history;
   int goal_runway = 0;        // index into Airport::runways
   bool is_ego = false;
+  // Landed and rolling out (sorts/AircraftState on_runway): the sim time at
+  // which it was first seen on the runway, NaN while it flies. Such an
+  // aircraft is traffic that takes no commands: it is never a tree agent,
+  // it rolls on along the runway, and it occupies the runway (and its
+  // reciprocal) until landed_at + Airport::runway_use.occupancy. Its
+  // airspeed may be 0.
+  double landed_at = std::numeric_limits<double>::quiet_NaN();
+  bool on_runway() const { return !std::isnan(landed_at); }
 };
 
 struct Situation {
@@ -43,10 +53,15 @@ struct Situation {
 // state's heading, airspeed and vertical rate).
 Eigen::Vector3d track_position(const AgentInput& agent, double seconds_ago);
 
+// When runway `runway` (or its reciprocal) is free again: the latest
+// landed_at + occupancy of the aircraft on its strip, -infinity when none is.
+double runway_free_at(const Situation& situation, const Airport& airport, int runway);
+
 // Throws std::invalid_argument with a message naming the agent and the
 // problem: no agents, not exactly one ego, duplicate ids, non-finite numbers
-// (position, heading, airspeed, history), non-positive airspeed, an empty
-// history, an unknown goal runway.
+// (position, heading, airspeed, history), non-positive airspeed of a flying
+// aircraft, an empty history, an unknown goal runway, an ego on the runway
+// (it has landed: there is nothing to plan).
 void validate_situation(const Situation& situation, const Airport& airport);
 
 }  // namespace sorts

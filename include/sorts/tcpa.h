@@ -29,7 +29,8 @@ Eigen::Vector2d horizontal_velocity(const AgentInput& agent);
 // closest approach comes within `threat_distance` are threats; the threat
 // with the smallest TCPA wins (ties: smaller DCPA). When none is a threat,
 // the aircraft with the smallest DCPA is taken, so a diverging aircraft far
-// away never beats a converging one.
+// away never beats a converging one. Aircraft on the runway (landed, rolling
+// out) are never picked: they take no decisions.
 int closest_by_tcpa(const Situation& situation, double threat_distance);
 
 }  // namespace sorts

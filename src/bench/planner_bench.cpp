@@ -236,7 +236,8 @@ int main(int argc, char** argv) {
     const sorts::CostMap cost_map = sorts::CostMap::load(config_dir + "/cost_map.bin");
     const sorts::ReferencePathSet paths = sorts::ReferencePathSet::load(config_dir + "/reference_paths.csv", airport);
     const sorts::CostMapValueModel real_value(cost_map);
-    const sorts::PathReferenceModel real_reference(paths);
+    sorts::PathReferenceModel real_reference(paths, airport);
+    real_reference.set_vertical_weight(sorts::PathReferenceModel::kPilotVerticalWeight);
 
     // ROS master and intent service: use running ones, else start them.
     std::vector<Child> children;

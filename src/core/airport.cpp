@@ -37,6 +37,21 @@ bool Airport::in_goal(int runway, const Eigen::Vector3d& position, double headin
          c.height >= goal.agl_min && c.height <= goal.agl_max && std::abs(c.course_error) <= goal.heading_tolerance;
 }
 
+bool Airport::on_runway(int runway, const Eigen::Vector2d& xy) const {
+  const Runway& rwy = runways.at(static_cast<size_t>(runway));
+  const Eigen::Vector2d d = rwy.direction(), r = xy - rwy.threshold;
+  const double along = r.dot(d), cross = d.x() * r.y() - d.y() * r.x();
+  const double w = runway_use.strip_half_width;
+  return along >= -w && along <= rwy.length + w && std::abs(cross) <= w;
+}
+
+bool Airport::same_strip(int a, int b) const {
+  if (a == b) return true;
+  return on_runway(a, runways.at(static_cast<size_t>(b)).threshold) &&
+         on_runway(a, runways.at(static_cast<size_t>(b)).departure_end()) &&
+         on_runway(b, runways.at(static_cast<size_t>(a)).threshold);
+}
+
 bool Airport::outside_boundary(const Eigen::Vector3d& position) const {
   return (position.head<2>() - reference_point).norm() > boundary_radius;
 }

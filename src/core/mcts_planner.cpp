@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sorts/pattern_circuit.h"
 #include "sorts/tcpa.h"
 #include "sorts/trajectory.h"
 #include "sorts/units.h"
@@ -62,6 +63,7 @@ MctsPlanner::MctsPlanner(const PlannerConfig& config, const PrimitiveLibrary& li
   if (!(intent.history_dt() > 0.0)) throw std::invalid_argument("planner: intent history dt must be positive");
   conflict_.resize(static_cast<size_t>(library.size()));
   p_r_.resize(library.size());
+  for (int r = 0; r < static_cast<int>(airport.runways.size()); ++r) circuits_.push_back(pattern_circuit(airport, r));
 }
 
 MctsPlanner::~MctsPlanner() = default;
@@ -80,7 +82,7 @@ void MctsPlanner::prepare(const Situation& s) {
                                   std::to_string(kMaxTreeAgents) + "); use the closest-by-TCPA rule");
     }
     for (int i = 0; i < n; ++i) {
-      if (i != ego) tree_agents_.push_back(i);
+      if (i != ego && !s.agents[static_cast<size_t>(i)].on_runway()) tree_agents_.push_back(i);
     }
   } else {
     const int other = closest_by_tcpa(s, config_.tcpa_threat_distance);
@@ -92,6 +94,19 @@ void MctsPlanner::prepare(const Situation& s) {
   for (int i = 0; i < n; ++i) {
     if (tree_slot_[static_cast<size_t>(i)] < 0) other_agents_.push_back(i);
   }
+
+  // Aircraft on the runway keep it (and its reciprocal) occupied until they
+  // turn off; after that they are no obstacle.
+  runway_free_at_.resize(airport_.runways.size());
+  for (size_t r = 0; r < airport_.runways.size(); ++r) runway_free_at_[r] = runway_free_at(s, airport_, static_cast<int>(r));
+  other_gone_at_.clear();
+  for (int i : other_agents_) {
+    const AgentInput& a = s.agents[static_cast<size_t>(i)];
+    other_gone_at_.push_back(a.on_runway() ? a.landed_at + airport_.runway_use.occupancy
+                                           : std::numeric_limits<double>::infinity());
+  }
+
+  sequence_ = landing_sequence(s, airport_, circuits_);
 
   root_time_ = s.time;
   max_steps_ = std::max(1, static_cast<int>(std::ceil(config_.horizon_s / library_.duration() - 1e-9)));
@@ -144,6 +159,8 @@ void MctsPlanner::predict_others() {
     intent_.predict(batch_, intent_out_.topRows(n));
     ++intent_calls_;
     for (size_t o = 0; o < other_agents_.size(); ++o) {
+      // An aircraft on the runway rolls on (its constant-velocity samples).
+      if (situation_->agents[static_cast<size_t>(other_agents_[o])].on_runway()) continue;
       int best = 0;
       intent_out_.row(static_cast<Eigen::Index>(o)).maxCoeff(&best);
       double* x = other_samples_.data() + o * per_agent + static_cast<size_t>(k) * 3 * S;
@@ -258,6 +275,8 @@ void MctsPlanner::evaluate_values(int node) {
       v[j] = static_cast<float>(config_.goal_value);
     } else if (st[j].status == AgentStatus::kLeftBoundary) {
       v[j] = static_cast<float>(config_.boundary_value);
+    } else if (st[j].status == AgentStatus::kRunwayConflict) {
+      v[j] = static_cast<float>(config_.collision_value);
     } else {
       const double x = value_.value(st[j].position, st[j].heading, situation_->wind_sign);
       if (!std::isfinite(x)) throw std::runtime_error("planner: the value model returned a non-finite value");
@@ -281,7 +300,8 @@ int MctsPlanner::create_child(int parent, int action) {
   const int S = library_.samples();
   // The move's samples (about 1 s apart) feed the agent's approach: it lands
   // at the sample that crosses the threshold after an established final
-  // (sorts/landing.h, the judge's definition).
+  // (sorts/landing.h, the judge's definition); onto an occupied runway that
+  // is a runway conflict.
   for (int k = 1; k < S; ++k) {
     const double bx = library_.body_x()(action, k), by = library_.body_y()(action, k);
     const Eigen::Vector3d p = start.position + Eigen::Vector3d(c0 * bx - s0 * by, s0 * bx + c0 * by,
@@ -290,7 +310,9 @@ int MctsPlanner::create_child(int parent, int action) {
     if (advance_approach(airport_, runway, a.approach, p, heading, spec.vertical_rate)) {
       a.position = p;
       a.heading = units::wrap_angle(heading);
-      a.status = AgentStatus::kReachedGoal;
+      a.landed_at = root_time_ + library_.duration() * a.steps + library_.sample_time(k);
+      a.status = a.landed_at < occupied_until(st, m, runway) ? AgentStatus::kRunwayConflict
+                                                             : AgentStatus::kReachedGoal;
       break;
     }
   }
@@ -307,13 +329,37 @@ int MctsPlanner::create_child(int parent, int action) {
   evaluate_values(c);
   if (st[0].status != AgentStatus::kFlying) {
     nd.kind = NodeKind::kTerminal;
-    nd.reason = st[0].status == AgentStatus::kReachedGoal ? TerminalReason::kGoal : TerminalReason::kBoundary;
+    nd.reason = st[0].status == AgentStatus::kReachedGoal     ? TerminalReason::kGoal
+                : st[0].status == AgentStatus::kRunwayConflict ? TerminalReason::kRunwayConflict
+                                                               : TerminalReason::kBoundary;
     return c;
   }
   const int next = next_mover(st, m);  // the ego is flying, so there is one
   nd.mover = static_cast<int8_t>(next);
   nd.kind = st[next].steps >= max_steps_ ? NodeKind::kHorizon : NodeKind::kPending;
   return c;
+}
+
+double MctsPlanner::occupied_until(const AgentNodeState* states, int lander, int runway) const {
+  double until = runway_free_at_[static_cast<size_t>(runway)];
+  const double occupancy = airport_.runway_use.occupancy;
+  // Tree agents that landed on this path occupy its strip.
+  for (size_t j = 0; j < tree_agents_.size(); ++j) {
+    if (static_cast<int>(j) == lander || states[j].status != AgentStatus::kReachedGoal) continue;
+    const int r = situation_->agents[static_cast<size_t>(tree_agents_[j])].goal_runway;
+    if (airport_.same_strip(r, runway)) until = std::max(until, states[j].landed_at + occupancy);
+  }
+  // Aircraft ahead in the landing sequence keep the runway for themselves
+  // until they are expected to have landed and cleared it (unless they
+  // landed, or stopped, on this path already: then the above holds).
+  const int me = tree_agents_[static_cast<size_t>(lander)];
+  for (int i = 0; i < static_cast<int>(situation_->agents.size()); ++i) {
+    if (i == me || !sequence_.ahead(i, me)) continue;
+    const int slot = tree_slot_[static_cast<size_t>(i)];
+    if (slot >= 0 && states[slot].status != AgentStatus::kFlying) continue;
+    until = std::max(until, sequence_.expected_at[static_cast<size_t>(i)] + occupancy);
+  }
+  return until;
 }
 
 void MctsPlanner::collect_moves(int node) {
@@ -349,7 +395,9 @@ void MctsPlanner::build_obstacles(int node, int mover) {
     obstacles_.finish_last();
   }
   if (k < max_steps_) {
+    const double span_start = root_time_ + library_.duration() * k;
     for (size_t o = 0; o < other_agents_.size(); ++o) {
+      if (other_gone_at_[o] <= span_start) continue;  // turned off the runway before this span
       const double* src = other_samples_.data() + (o * max_steps_ + static_cast<size_t>(k)) * 3 * S;
       double* x = obstacles_.add_x();
       std::copy(src, src + S, x);

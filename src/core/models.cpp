@@ -1,5 +1,7 @@
 #include "sorts/models.h"
 
+#include "sorts/pattern_circuit.h"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -9,6 +11,34 @@ namespace sorts {
 
 PathReferenceModel::PathReferenceModel(const ReferencePathSet& paths, double temperature) : paths_(paths) {
   set_temperature(temperature);
+  circuit_temperature_ = temperature;
+}
+
+PathReferenceModel::PathReferenceModel(const ReferencePathSet& paths, const Airport& airport, double temperature,
+                                       double circuit_zone)
+    : paths_(paths), circuit_zone_(circuit_zone) {
+  set_temperature(temperature);
+  circuit_temperature_ = temperature;
+  if (!(circuit_zone >= 0.0) || !std::isfinite(circuit_zone)) {
+    throw std::invalid_argument("reference model: circuit_zone must be a finite number of metres >= 0");
+  }
+  for (int r = 0; r < static_cast<int>(airport.runways.size()); ++r) circuits_.push_back(pattern_circuit(airport, r));
+}
+
+void PathReferenceModel::set_circuit_temperature(double temperature) {
+  if (!(temperature > 0.0) || !std::isfinite(temperature)) {
+    throw std::invalid_argument("reference model: circuit temperature must be a positive number of metres, not " +
+                                std::to_string(temperature));
+  }
+  circuit_temperature_ = temperature;
+}
+
+void PathReferenceModel::set_vertical_weight(double weight) {
+  if (!(weight > 0.0) || !std::isfinite(weight)) {
+    throw std::invalid_argument("reference model: vertical_weight must be a positive number, not " +
+                                std::to_string(weight));
+  }
+  vertical_weight_ = weight;
 }
 
 void PathReferenceModel::set_temperature(double temperature) {
@@ -47,22 +77,35 @@ int PathReferenceModel::path_for(const AgentKey& agent, const Eigen::Vector3d& p
   return best;
 }
 
+const ReferencePath* PathReferenceModel::guiding_path(const AgentKey& agent, const Eigen::Vector3d& position) const {
+  const int path = path_for(agent, position);
+  if (path < 0) return nullptr;
+  const ReferencePath& arrival = paths_.path(path);
+  const bool circuit = circuit_zone_ > 0.0 && arrival.kind == PathKind::kArrival && arrival.runway >= 0 &&
+                       arrival.runway < static_cast<int>(circuits_.size()) &&
+                       arrival.length() - closest_point(arrival, position).arc_length < circuit_zone_;
+  return circuit ? &circuits_[static_cast<size_t>(arrival.runway)] : &arrival;
+}
+
 void PathReferenceModel::distribution(const AgentKey& agent, const Pose& start, const SuccessorTrajectories& succ,
                                       Eigen::Ref<Eigen::ArrayXd> out) const {
-  const int path = path_for(agent, start.position);
-  if (path < 0) {
+  const ReferencePath* guide = guiding_path(agent, start.position);
+  if (guide == nullptr) {
     throw std::out_of_range("reference model: no reference path for aircraft " + std::to_string(agent.id) +
                             " (no assignment and no arrival path for runway index " +
                             std::to_string(agent.goal_runway) + ")");
   }
-  const ReferencePath& ref = paths_.path(path);
+  const ReferencePath& ref = *guide;
   const int n = static_cast<int>(succ.x.rows());
-  mean_aligned_distances(ref, succ, out.head(n));
+  mean_aligned_distances(ref, succ, out.head(n), vertical_weight_);
   double d_min = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) d_min = std::min(d_min, out(i));  // NaN rows do not set the minimum
   // exp(-(d - d_min) / T): the best primitive gets 1, nothing underflows for
   // the others that matter; normalised so p_r is a distribution.
-  const double inv_t = 1.0 / temperature_;
+  // Near the runway (guided by the circuit) the kernel is sharper: on base and
+  // final a pilot holds the centreline and glide path far tighter than en route.
+  const bool near_runway = guide->direction < 0;
+  const double inv_t = 1.0 / (near_runway ? circuit_temperature_ : temperature_);
   double sum = 0.0;
   for (int i = 0; i < n; ++i) {
     out(i) = std::exp(-(out(i) - d_min) * inv_t);

@@ -104,7 +104,8 @@ Eigen::Vector3d at_forward(const ReferencePath& path, double s, int& vertex) {
 // on segment `segment`): every later s is at least s0, so the vertex search
 // may start at that segment's first vertex (arc length <= s0).
 template <class Samples>
-double mean_aligned_from(const ReferencePath& path, const Samples& traj, const PathProjection& start) {
+double mean_aligned_from(const ReferencePath& path, const Samples& traj, const PathProjection& start,
+                         double vertical_weight) {
   const int n = traj.size();
   if (n == 0) return 0.0;
   Eigen::Vector3d prev = traj(0);
@@ -114,16 +115,18 @@ double mean_aligned_from(const ReferencePath& path, const Samples& traj, const P
   for (int k = 0; k < n; ++k) {
     const Eigen::Vector3d p = traj(k);
     s += (p - prev).norm();
-    sum += (p - at_forward(path, s, vertex)).norm();
+    Eigen::Vector3d e = p - at_forward(path, s, vertex);
+    e.z() *= vertical_weight;
+    sum += e.norm();
     prev = p;
   }
   return sum / n;
 }
 
 template <class Samples>
-double mean_aligned(const ReferencePath& path, const Samples& traj) {
+double mean_aligned(const ReferencePath& path, const Samples& traj, double vertical_weight) {
   if (traj.size() == 0) return 0.0;
-  return mean_aligned_from(path, traj, closest_point(path, traj(0)));
+  return mean_aligned_from(path, traj, closest_point(path, traj(0)), vertical_weight);
 }
 
 // mean_aligned_distances for rows placed by PrimitiveLibrary::place_all, the
@@ -140,7 +143,7 @@ double mean_aligned(const ReferencePath& path, const Samples& traj) {
 constexpr int kMaxGroupSamples = 128;
 
 bool aligned_distances_by_group(const ReferencePath& path, const SuccessorTrajectories& successors,
-                                Eigen::Ref<Eigen::ArrayXd> out) {
+                                Eigen::Ref<Eigen::ArrayXd> out, double vertical_weight) {
   const PrimitiveLibrary& lib = *successors.placed_from;
   const int rows = static_cast<int>(successors.x.rows()), n = static_cast<int>(successors.x.cols());
   if (rows != lib.size() || n != lib.samples() || n > kMaxGroupSamples) return false;
@@ -152,6 +155,7 @@ bool aligned_distances_by_group(const ReferencePath& path, const SuccessorTrajec
   const std::vector<int>& group_start = lib.arc_group_start();
   using Samples = Eigen::Array<double, Eigen::Dynamic, 1, 0, kMaxGroupSamples, 1>;
   Samples rx(n), ry(n), rz(n);  // the group's path points, on the stack
+  const double w2 = vertical_weight * vertical_weight;
   for (size_t g = 0; g + 1 < group_start.size(); ++g) {
     const int first = members[static_cast<size_t>(group_start[g])];
     int vertex = std::max(start.segment, 0);
@@ -165,7 +169,7 @@ bool aligned_distances_by_group(const ReferencePath& path, const SuccessorTrajec
       const int r = members[static_cast<size_t>(m)];
       const auto x = successors.x.row(r).transpose(), y = successors.y.row(r).transpose(),
                  z = successors.z.row(r).transpose();
-      out(r) = ((x - rx).square() + (y - ry).square() + (z - rz).square()).sqrt().sum() / n;
+      out(r) = ((x - rx).square() + (y - ry).square() + w2 * (z - rz).square()).sqrt().sum() / n;
     }
   }
   return true;
@@ -258,8 +262,9 @@ double mean_closest_distance(const ReferencePath& path, const Eigen::Ref<const E
   return mean_closest(path, MatrixSamples{trajectory});
 }
 
-double mean_aligned_distance(const ReferencePath& path, const Eigen::Ref<const Eigen::Matrix3Xd>& trajectory) {
-  return mean_aligned(path, MatrixSamples{trajectory});
+double mean_aligned_distance(const ReferencePath& path, const Eigen::Ref<const Eigen::Matrix3Xd>& trajectory,
+                             double vertical_weight) {
+  return mean_aligned(path, MatrixSamples{trajectory}, vertical_weight);
 }
 
 double mean_closest_distance(const ReferencePath& path, const SuccessorTrajectories& successors, int row) {
@@ -267,9 +272,10 @@ double mean_closest_distance(const ReferencePath& path, const SuccessorTrajector
   return mean_closest(path, SuccessorSamples{successors, row});
 }
 
-double mean_aligned_distance(const ReferencePath& path, const SuccessorTrajectories& successors, int row) {
+double mean_aligned_distance(const ReferencePath& path, const SuccessorTrajectories& successors, int row,
+                             double vertical_weight) {
   check_rows(successors, row);
-  return mean_aligned(path, SuccessorSamples{successors, row});
+  return mean_aligned(path, SuccessorSamples{successors, row}, vertical_weight);
 }
 
 void mean_closest_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out) {
@@ -278,21 +284,22 @@ void mean_closest_distances(const ReferencePath& path, const SuccessorTrajectori
   for (int r = 0; r < rows; ++r) out(r) = mean_closest(path, SuccessorSamples{successors, r});
 }
 
-void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out) {
+void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectories& successors, Eigen::VectorXd& out,
+                            double vertical_weight) {
   const int rows = static_cast<int>(successors.x.rows());
   if (out.size() != rows) out.resize(rows);
-  mean_aligned_distances(path, successors, Eigen::Ref<Eigen::ArrayXd>(out.array()));
+  mean_aligned_distances(path, successors, Eigen::Ref<Eigen::ArrayXd>(out.array()), vertical_weight);
 }
 
 void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectories& successors,
-                            Eigen::Ref<Eigen::ArrayXd> out) {
+                            Eigen::Ref<Eigen::ArrayXd> out, double vertical_weight) {
   const int rows = static_cast<int>(successors.x.rows());
   if (out.size() != rows) throw std::invalid_argument("mean_aligned_distances: out has the wrong size");
   if (successors.x.cols() == 0) {
     out.setZero();
     return;
   }
-  if (successors.placed_from != nullptr && aligned_distances_by_group(path, successors, out)) return;
+  if (successors.placed_from != nullptr && aligned_distances_by_group(path, successors, out, vertical_weight)) return;
   // Successors start where the node is, so their first samples are all the
   // same point: project it once, not once per primitive (the planner's
   // hottest loop), and again only where a row starts elsewhere.
@@ -305,7 +312,7 @@ void mean_aligned_distances(const ReferencePath& path, const SuccessorTrajectori
       first = p0;
       start = closest_point(path, p0);
     }
-    out(r) = mean_aligned_from(path, traj, start);
+    out(r) = mean_aligned_from(path, traj, start, vertical_weight);
   }
 }
 

@@ -51,6 +51,17 @@ Eigen::Vector3d track_position(const AgentInput& a, double seconds_ago) {
   return h.front() + idx * v;
 }
 
+double runway_free_at(const Situation& s, const Airport& airport, int runway) {
+  // A runway and its reciprocal are one strip (Airport::on_runway tests it).
+  double free_at = -std::numeric_limits<double>::infinity();
+  for (const AgentInput& a : s.agents) {
+    if (a.on_runway() && airport.on_runway(runway, a.pose.position.head<2>())) {
+      free_at = std::max(free_at, a.landed_at + airport.runway_use.occupancy);
+    }
+  }
+  return free_at;
+}
+
 void validate_situation(const Situation& s, const Airport& airport) {
   if (s.agents.empty()) throw std::invalid_argument("situation: no agents");
   if (!std::isfinite(s.time)) throw std::invalid_argument("situation: non-finite time");
@@ -62,7 +73,13 @@ void validate_situation(const Situation& s, const Airport& airport) {
     if (!ids.insert(a.id).second) fail(a, i, "has the same id as an earlier agent");
     if (!finite(a.pose.position)) fail(a, i, "has a non-finite position");
     if (!std::isfinite(a.pose.heading)) fail(a, i, "has a non-finite heading");
-    if (!std::isfinite(a.airspeed) || a.airspeed <= 0.0) fail(a, i, "needs a finite, positive airspeed");
+    if (a.on_runway()) {
+      if (!std::isfinite(a.landed_at)) fail(a, i, "has a non-finite landing time");
+      if (a.is_ego) fail(a, i, "is the ego and on the runway: it has landed, there is nothing to plan");
+      if (!std::isfinite(a.airspeed) || a.airspeed < 0.0) fail(a, i, "needs a finite airspeed >= 0");
+    } else if (!std::isfinite(a.airspeed) || a.airspeed <= 0.0) {
+      fail(a, i, "needs a finite, positive airspeed");
+    }
     if (!std::isfinite(a.vertical_rate)) fail(a, i, "has a non-finite vertical rate");
     if (a.history.empty()) fail(a, i, "has no history (at least the current position is needed)");
     for (size_t k = 0; k < a.history.size(); ++k) {

@@ -31,8 +31,8 @@ int closest_by_tcpa(const Situation& s, double threat_distance) {
   ClosestApproach bt{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   double best_other_dcpa = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < s.agents.size(); ++i) {
-    if (static_cast<int>(i) == ego) continue;
     const AgentInput& a = s.agents[i];
+    if (static_cast<int>(i) == ego || a.on_runway()) continue;
     const ClosestApproach ca =
         closest_approach(pe, ve, a.pose.position.head<2>(), horizontal_velocity(a));
     if (ca.dcpa <= threat_distance) {

@@ -7,6 +7,7 @@
 // "Planner node", for topics, parameters and the fallback behaviour.
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -138,7 +139,11 @@ class PlannerNode {
         pnh_.param<std::string>("reference_paths", config_dir + "/reference_paths.csv"), airport_);
     value_ = std::make_unique<sorts::CostMapValueModel>(cost_map_);
     reference_ = std::make_unique<sorts::PathReferenceModel>(
-        paths_, pnh_.param("reference/temperature_m", sorts::PathReferenceModel::kDefaultTemperature));
+        paths_, airport_, pnh_.param("reference/temperature_m", sorts::PathReferenceModel::kDefaultTemperature),
+        pnh_.param("reference/circuit_zone_m", sorts::PathReferenceModel::kDefaultCircuitZone));
+    reference_->set_vertical_weight(
+        pnh_.param("reference/vertical_weight", sorts::PathReferenceModel::kPilotVerticalWeight));
+    reference_->set_circuit_temperature(pnh_.param("reference/circuit_temperature_m", 50.0));
 
     // Planner constants: ~config/planner and ~config/baseline (config/planner.yaml
     // loaded as rosparams under ~config, since ~planner names the planner kind);
@@ -218,6 +223,7 @@ class PlannerNode {
     Eigen::Vector3d latest = Eigen::Vector3d::Zero();
     double last_time = -1.0;         // last picture with the aircraft
     double last_sample_time = -1.0;  // time of samples.back()
+    double on_runway_since = std::numeric_limits<double>::quiet_NaN();  // first picture on the runway
   };
 
   void resolve_goal() {
@@ -296,6 +302,11 @@ class PlannerNode {
         while (static_cast<int>(tr.samples.size()) > history_keep_) tr.samples.pop_front();
       }
       tr.last_time = t;
+      if (!a.on_runway) {
+        tr.on_runway_since = std::numeric_limits<double>::quiet_NaN();
+      } else if (std::isnan(tr.on_runway_since)) {
+        tr.on_runway_since = t;
+      }
     }
     // Forget aircraft not seen for a while (removed, landed).
     for (auto it = tracks_.begin(); it != tracks_.end();) {
@@ -351,7 +362,14 @@ class PlannerNode {
     bool have_ego = false;
     for (const sorts::AircraftState& a : msg.aircraft) {
       const bool ego = a.id == aircraft_id_;
-      if (!finite_state(a) || !(a.airspeed > 0.0)) {
+      if (ego && a.on_runway) {
+        // Landed: the simulator rolls it out; nothing to decide until the next episode.
+        if (!ego_landed_) ROS_INFO("sorts_planner %d: aircraft %d is on the runway (landed); not planning",
+                                   aircraft_id_, aircraft_id_);
+        ego_landed_ = true;
+        return;
+      }
+      if (!finite_state(a) || !(a.airspeed > 0.0 || (a.on_runway && a.airspeed >= 0.0))) {
         if (ego) {
           ROS_ERROR_THROTTLE(5.0, "sorts_planner %d: own state is unusable (non-finite or zero airspeed); "
                                   "no command for this picture", aircraft_id_);
@@ -370,6 +388,8 @@ class PlannerNode {
       in.is_ego = ego;
       in.goal_runway = ego ? goal_runway_ : traffic_runway_;
       const auto tr = tracks_.find(a.id);
+      if (a.on_runway) in.landed_at = tr != tracks_.end() && !std::isnan(tr->second.on_runway_since)
+                                          ? tr->second.on_runway_since : t;
       if (tr != tracks_.end()) {
         in.history.assign(tr->second.samples.begin(), tr->second.samples.end());
         // The last sample must be "now" (Situation contract): a decision
@@ -389,6 +409,7 @@ class PlannerNode {
     }
     if (ego_absent_) ROS_INFO("sorts_planner %d: aircraft %d is in the picture; planning", aircraft_id_, aircraft_id_);
     ego_absent_ = false;
+    ego_landed_ = false;
     intent_->begin_decision();
     sorts::Decision d;
     try {
@@ -496,6 +517,7 @@ class PlannerNode {
   std::string runway_name_, entry_name_, traffic_runway_name_, goal_error_;
   int goal_runway_ = -1, traffic_runway_ = -1;
   bool ego_absent_ = false;
+  bool ego_landed_ = false;
   Eigen::Vector2d wind_ = Eigen::Vector2d::Zero();
   double track_timeout_s_ = 5.0;
   double last_picture_time_ = -1.0;

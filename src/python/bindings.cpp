@@ -142,6 +142,11 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("name", &sorts::EntryDirection::name)
       .def_readonly("bearing", &sorts::EntryDirection::bearing);
 
+  py::class_<sorts::RunwayUse>(m, "RunwayUse")
+      .def_readonly("occupancy", &sorts::RunwayUse::occupancy)
+      .def_readonly("exit_speed", &sorts::RunwayUse::exit_speed)
+      .def_readonly("strip_half_width", &sorts::RunwayUse::strip_half_width);
+
   py::class_<Airport>(m, "Airport")
       .def_readonly("name", &Airport::name)
       .def_readonly("frame_id", &Airport::frame_id)
@@ -153,6 +158,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("pattern", &Airport::pattern)
       .def_readonly("goal", &Airport::goal)
       .def_readonly("landing", &Airport::landing)
+      .def_readonly("runway_use", &Airport::runway_use)
       .def_readonly("runways", &Airport::runways)
       .def_readonly("entry_directions", &Airport::entry_directions)
       .def("pattern_altitude_msl", &Airport::pattern_altitude_msl)
@@ -168,6 +174,10 @@ PYBIND11_MODULE(_core, m) {
              return a.outside_boundary(Eigen::Vector3d(x, y, z));
            },
            py::arg("x"), py::arg("y"), py::arg("z"))
+      .def("on_runway",
+           [](const Airport& a, int runway, double x, double y) { return a.on_runway(runway, Eigen::Vector2d(x, y)); },
+           py::arg("runway"), py::arg("x"), py::arg("y"))
+      .def("same_strip", &Airport::same_strip, py::arg("a"), py::arg("b"))
       .def("spawn_point", &Airport::spawn_point, py::arg("bearing"))
       .def("pattern_legs", &Airport::pattern_legs, py::arg("runway"));
 

@@ -8,7 +8,7 @@
     sorts replay LOG [--out PNG | --rviz [--speed X]]
     sorts experiments run --out DIR [--planners ...] [--agents ...] [--episodes N] [--workers K] [--shard i/n]
     sorts experiments merge DIR... --out DIR
-    sorts report DIR... [--out FILE.md]
+    sorts report DIR... [--out FILE.md] [--real DIR]
     sorts refpaths build --tracks DIR --out FILE [--plot PNG]
     sorts refpaths show --paths FILE --out PNG
     sorts costmap build --tracks DIR --out FILE

@@ -44,6 +44,21 @@ TEST(Airport, GoalRegionNeedsPositionAltitudeAndAlignment) {
   EXPECT_THROW(a.in_goal(5, {0.0, 0.0, field}, 0.0), std::out_of_range);
 }
 
+TEST(Airport, TheRunwayStripIsSharedWithItsReciprocal) {
+  const sorts::Airport a = kbtp();
+  const int r08 = a.runway_index("08"), r26 = a.runway_index("26");
+  EXPECT_GT(a.runway_use.occupancy, 0.0);
+  for (int r : {r08, r26}) {
+    EXPECT_TRUE(a.on_runway(r, {700.0, 20.0}));      // midfield, near the centreline
+    EXPECT_TRUE(a.on_runway(r, {1500.0, -50.0}));    // just past the 26 threshold, inside the margin
+    EXPECT_FALSE(a.on_runway(r, {700.0, 100.0}));    // beside the runway
+    EXPECT_FALSE(a.on_runway(r, {-300.0, 0.0}));     // on 08's final
+  }
+  EXPECT_TRUE(a.same_strip(r08, r26));
+  EXPECT_TRUE(a.same_strip(r26, r26));
+  EXPECT_THROW(a.on_runway(7, {0.0, 0.0}), std::out_of_range);
+}
+
 TEST(Airport, RingAndBoundary) {
   const sorts::Airport a = kbtp();
   for (const auto& entry : a.entry_directions) {

@@ -11,7 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "planner_fixtures.h"
+#include "sorts/landing_sequence.h"
 #include "sorts/mcts_planner.h"
+#include "sorts/pattern_circuit.h"
 #include "standin_models.h"
 #include "sorts/trajectory.h"
 
@@ -228,6 +230,144 @@ TEST(MctsPlanner, LandsFromAnEstablishedFinal) {
   EXPECT_NEAR(d.top.front().q, c.goal_value, 1e-6);
   EXPECT_GT(t.states(child)[0].approach.established_since, 1000.0);
   EXPECT_LE(sorts::final_coordinates(A(), 0, t.states(child)[0].position, 0.0).along, 0.0);
+}
+
+// An aircraft rolling out on runway 08 (landed 5 s ago) keeps it occupied
+// for the airport's occupancy time: the ego 600 m out, whose first move
+// would land, finds every landing in that time a runway conflict (worth
+// collision_value) and lands in no first-ply move; with the runway clear
+// the same search lands (LandsFromAnEstablishedFinal).
+TEST(MctsPlanner, LandingOnAnOccupiedRunwayIsARunwayConflict) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 300;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  const double h = 600.0 * std::tan(u::deg(3.0));
+  sorts::Situation s = single(fixtures::straight_agent(1, {-600, 0, A().field_elevation + h}, 0.0, u::knots(80), 0, true));
+  s.time = 100.0;
+  sorts::AgentInput rolling = fixtures::straight_agent(2, {200, 0, A().field_elevation}, 0.0, 30.0, 0, false);
+  rolling.landed_at = 95.0;
+  s.agents.push_back(rolling);
+  EXPECT_NEAR(sorts::runway_free_at(s, A(), 0), 95.0 + A().runway_use.occupancy, 1e-9);
+  EXPECT_NEAR(sorts::runway_free_at(s, A(), 1), 95.0 + A().runway_use.occupancy, 1e-9);  // its reciprocal
+  const sorts::Decision d = planner.plan(s);
+  ASSERT_EQ(d.tree_agent_ids.size(), 1u);  // never a tree agent
+  const sorts::SearchTree& t = planner.tree();
+  int conflicts = 0;
+  for (int a = 0; a < L().size(); ++a) {
+    const int child = t.edges(0)[a].child;
+    if (child < 0) continue;
+    EXPECT_NE(t.node(child).reason, sorts::TerminalReason::kGoal) << "primitive " << a;
+    if (t.node(child).reason == sorts::TerminalReason::kRunwayConflict) {
+      ++conflicts;
+      EXPECT_EQ(t.values(child)[0], static_cast<float>(c.collision_value));
+      EXPECT_LT(t.states(child)[0].landed_at, 95.0 + A().runway_use.occupancy);
+    }
+  }
+  EXPECT_GT(conflicts, 0);
+  const int chosen = t.edges(0)[d.primitive].child;
+  ASSERT_GE(chosen, 0);
+  EXPECT_NE(t.node(chosen).reason, sorts::TerminalReason::kRunwayConflict);
+}
+
+// A tree aircraft that lands first occupies the runway for the ego behind
+// it: on every path where it landed, an ego landing within the occupancy
+// time after it is a runway conflict, and one after it is a landing.
+TEST(MctsPlanner, ATreeAircraftThatLandedOccupiesTheRunway) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 600;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  sorts::Situation s;
+  const double gp = std::tan(u::deg(3.0));
+  // Leader 600 m out, ego 1.8 km out (about 30 s behind at 80 kt): both established on 08's final.
+  s.agents.push_back(fixtures::straight_agent(1, {-1800, 0, A().field_elevation + 1800 * gp}, 0.0, u::knots(80), 0,
+                                              true, 30));
+  s.agents.push_back(fixtures::straight_agent(2, {-600, 0, A().field_elevation + 600 * gp}, 0.0, u::knots(80), 0,
+                                              false, 30));
+  const sorts::Decision d = planner.plan(s);
+  ASSERT_EQ(d.tree_agent_ids.size(), 2u);
+  const sorts::SearchTree& t = planner.tree();
+  int after = 0, conflicts = 0;
+  for (int i = 1; i < t.size(); ++i) {
+    const sorts::AgentNodeState* st = t.states(i);
+    if (st[1].status != sorts::AgentStatus::kReachedGoal) continue;
+    if (st[0].status == sorts::AgentStatus::kRunwayConflict) {
+      ++conflicts;
+      EXPECT_LT(st[0].landed_at, st[1].landed_at + A().runway_use.occupancy);
+    } else if (st[0].status == sorts::AgentStatus::kReachedGoal) {
+      ++after;
+      EXPECT_GE(st[0].landed_at, st[1].landed_at + A().runway_use.occupancy);
+    }
+  }
+  EXPECT_GT(conflicts + after, 0);
+}
+
+// The landing sequence: the nearer to touchdown along the pattern circuit
+// goes first (ties: the lower id), aircraft on the runway are out of it,
+// and every planner computes the same order from the same picture.
+TEST(LandingSequence, NearerToTouchdownGoesFirst) {
+  std::vector<sorts::ReferencePath> circuits;
+  for (int r = 0; r < 2; ++r) circuits.push_back(sorts::pattern_circuit(A(), r));
+  const double gp = std::tan(u::deg(3.0));
+  sorts::Situation s;
+  s.time = 50.0;
+  s.agents.push_back(fixtures::straight_agent(4, {-3000, 0, A().field_elevation + 3000 * gp}, 0.0, 40.0, 0, true));
+  s.agents.push_back(fixtures::straight_agent(2, {-1500, 0, A().field_elevation + 1500 * gp}, 0.0, 40.0, 0, false));
+  s.agents.push_back(fixtures::straight_agent(9, {-1500, 0, A().field_elevation + 1500 * gp}, 0.0, 40.0, 0, false));
+  sorts::AgentInput rolling = fixtures::straight_agent(5, {300, 0, A().field_elevation}, 0.0, 30.0, 0, false);
+  rolling.landed_at = 45.0;
+  s.agents.push_back(rolling);
+  const sorts::LandingSequence q = sorts::landing_sequence(s, A(), circuits);
+  EXPECT_NEAR(q.to_go[1], 1500.0, 60.0);  // 30 m below the circuit's final (glide path + 30 m)
+  EXPECT_NEAR(q.expected_at[1], 50.0 + q.to_go[1] / 40.0, 1e-9);
+  EXPECT_TRUE(q.ahead(1, 0) && !q.ahead(0, 1));  // 1.5 km out before 3 km out
+  EXPECT_TRUE(q.ahead(1, 2) && !q.ahead(2, 1));  // a tie: id 2 before id 9
+  EXPECT_TRUE(std::isnan(q.to_go[3]));
+  EXPECT_FALSE(q.ahead(3, 0) || q.ahead(0, 3));  // landed: out of the sequence
+  // Runway 26 is the same strip as 08: one sequence for both.
+  s.agents[2].goal_runway = 1;
+  EXPECT_EQ(sorts::landing_sequence(s, A(), circuits).strip[2], 0);
+  EXPECT_THROW(sorts::landing_sequence(s, A(), {}), std::invalid_argument);
+}
+
+// Two aircraft on one final, 900 m apart: the one behind keeps the runway
+// free for the one ahead until it is expected to have landed and cleared it
+// (every landing of the follower before that is a runway conflict), and the
+// one ahead lands without waiting for the follower: the two planners agree.
+TEST(MctsPlanner, TheAircraftBehindGivesWayToTheOneAhead) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 600;
+  const double gp = std::tan(u::deg(3.0));
+  sorts::AgentInput ahead = fixtures::straight_agent(1, {-700, 0, A().field_elevation + 700 * gp}, 0.0, u::knots(80), 0,
+                                                     false, 30);
+  sorts::AgentInput behind = fixtures::straight_agent(2, {-1600, 0, A().field_elevation + 1600 * gp}, 0.0,
+                                                      u::knots(80), 0, false, 30);
+  for (int ego : {0, 1}) {
+    sorts::Situation s;
+    s.time = 10.0;
+    s.agents = {ahead, behind};
+    s.agents[static_cast<size_t>(ego)].is_ego = true;
+    sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+    planner.plan(s);
+    const sorts::SearchTree& t = planner.tree();
+    const double cleared = 10.0 + 700.0 / u::knots(80) + A().runway_use.occupancy;  // about 67 s
+    int ego_landings = 0, ego_conflicts = 0;
+    for (int i = 1; i < t.size(); ++i) {
+      const sorts::AgentNodeState& st = t.states(i)[0];
+      if (st.status == sorts::AgentStatus::kReachedGoal) ++ego_landings;
+      if (st.status == sorts::AgentStatus::kRunwayConflict) ++ego_conflicts;
+      if (ego == 1 && st.status == sorts::AgentStatus::kReachedGoal) EXPECT_GE(st.landed_at, cleared - 1.0);
+      if (ego == 1 && st.status == sorts::AgentStatus::kRunwayConflict) EXPECT_LT(st.landed_at, cleared);
+    }
+    if (ego == 0) {
+      EXPECT_GT(ego_landings, 0);  // the leader's first move lands, follower or not
+      EXPECT_EQ(ego_conflicts, 0);
+    } else {
+      EXPECT_GT(ego_conflicts, 0);  // flying on down the final lands too early
+    }
+  }
 }
 
 // What the old goal box took for a landing (a sample within 200 m of the

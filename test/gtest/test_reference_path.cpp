@@ -118,6 +118,14 @@ TEST(ReferencePath, MeanDistancesOfATrajectory) {
   EXPECT_NEAR(sorts::mean_closest_distance(p, north), 10.0, 1e-9);
   EXPECT_GT(sorts::mean_aligned_distance(p, north), 400.0);
   EXPECT_EQ(sorts::mean_closest_distance(p, Eigen::Matrix3Xd(3, 0)), 0.0);
+  // The vertical weight scales altitude errors only: 10 m beside the path
+  // stays 10 m, 10 m above it counts as 40 m with weight 4.
+  EXPECT_NEAR(sorts::mean_aligned_distance(p, south, 4.0), 10.0, 1e-9);
+  Eigen::Matrix3Xd above = south;
+  above.row(0).setZero();
+  above.row(2).array() += 10.0;
+  EXPECT_NEAR(sorts::mean_aligned_distance(p, above), 10.0, 1e-9);
+  EXPECT_NEAR(sorts::mean_aligned_distance(p, above, 4.0), 40.0, 1e-9);
 }
 
 TEST(ReferencePath, MalformedFilesNameFileAndLine) {
@@ -246,6 +254,12 @@ TEST(ReferencePath, BatchedAlignedDistancesAreTheDefinition) {
       ASSERT_DOUBLE_EQ(by_hand(r), sum / fan.x.cols()) << "start " << start << ", primitive " << r;
       ASSERT_NEAR(out(r), sum / fan.x.cols(), 1e-9) << "start " << start << ", primitive " << r;
     }
+    // With a vertical weight the fast path and the definition still agree.
+    Eigen::ArrayXd weighted(lib.size()), weighted_by_hand(lib.size());
+    sorts::mean_aligned_distances(path, fan, weighted, 3.0);
+    sorts::mean_aligned_distances(path, copy, weighted_by_hand, 3.0);
+    ASSERT_LT((weighted - weighted_by_hand).abs().maxCoeff(), 1e-9) << "start " << start;
+    ASSERT_GE((weighted - out).minCoeff(), -1e-9);  // never shorter than unweighted
   }
   Eigen::ArrayXd wrong(3);
   sorts::SuccessorTrajectories fan;

@@ -2,7 +2,10 @@
 """rostest node: a self-play run (launched beside it by self_play.launch)
 finishes its episodes and writes results whose outcomes are as expected.
 ~out: the run's folder; ~episodes; ~expect: "landed" (every aircraft lands
-and separation is kept) or "decided" (every aircraft has an outcome);
+and separation is kept), "sequenced" (landed, and one after the other on
+the shared runway: each lands no sooner than the airport's runway
+occupancy time after the one before, with no runway conflict) or "decided"
+(every aircraft has an outcome);
 ~min_closest_m: with "decided", no aircraft came closer than this to another
 (0: not checked); ~timeout: wall seconds to wait."""
 import csv
@@ -37,12 +40,20 @@ class SelfPlay(unittest.TestCase):
         self.assertEqual(len(rows), episodes * agents, "every aircraft of every episode has a row")
         self.assertEqual(sorted({r["aircraft"] for r in rows}), [str(i) for i in range(agents)])
         for r in rows:
-            self.assertIn(r["outcome"], ("success", "loss_of_separation", "timeout", "off_track"))
-            if expect == "landed":
+            self.assertIn(r["outcome"], ("success", "loss_of_separation", "runway_conflict", "timeout", "off_track"))
+            if expect in ("landed", "sequenced"):
                 self.assertEqual(r["outcome"], "success", r)
                 self.assertTrue(r["closest_approach_m"] == "" or float(r["closest_approach_m"]) >= 500.0, r)
             elif min_closest > 0.0:
                 self.assertTrue(r["closest_approach_m"] == "" or float(r["closest_approach_m"]) >= min_closest, r)
+        if expect == "sequenced":
+            occupancy = float(rospy.get_param("/airport/runway_use/occupancy_s"))
+            for e in range(episodes):
+                landings = sorted(float(r["time_s"]) for r in rows if int(r["episode"]) == e)
+                gaps = [b - a for a, b in zip(landings, landings[1:])]
+                self.assertTrue(all(g >= occupancy for g in gaps),
+                                "episode %d: landings at %s s, closer than the %.0f s the runway stays occupied"
+                                % (e, landings, occupancy))
         for e in range(episodes):
             for suffix in ("_tracks.csv", ".lcm", ".png"):
                 self.assertTrue(os.path.isfile(os.path.join(out, "episodes", "ep_%04d%s" % (e, suffix))))

@@ -3,7 +3,7 @@
 * ``episode``             scenarios (random or YAML) and the judge of an episode, without ROS
 * ``episode_manager``     the episode manager node: runs episodes in the flight simulator
 * ``metrics``             the paper's self-play metrics, pure functions of tracks
-* ``pattern_conformance`` how a landing was flown: downwind, length of final
+* ``pattern_conformance`` how a landing was flown: downwind, established final, altitude, crossings, distance to real pilots
 * ``results``             an experiment's output folder (episodes.csv, tracks, config.json)
 * ``sweep``               every (planner, number of aircraft) as roslaunch jobs, merge
 * ``report``              the paper's self-play table and figures

@@ -4,14 +4,18 @@ judge that decides each aircraft's outcome from the traffic pictures.
 Outcomes (the paper's protocol, with a stabilised-approach landing): an
 autonomous aircraft succeeds when it lands on its runway by the definition
 the planner uses (``sorts.maps.landing``: across the threshold after an
-unbroken established final of at least 1/4 statute mile); it fails by loss
-of separation when it and another aircraft come closer than d horizontally,
-at a picture or between two (both flying straight between them; both fail;
-judged before landing in the same picture, so a loss of separation at the
-moment of landing counts), off-track when it leaves the
-boundary, or by timeout. An aircraft that has failed or landed leaves the
-episode. Scripted and human aircraft are traffic: they are not judged, but
-they can cause a loss of separation.
+unbroken established final of at least 1/4 statute mile) while no other
+aircraft is on that runway; landing on an occupied runway is a
+``runway_conflict``. It fails by loss of separation when it and another
+aircraft come closer than d horizontally, at a picture or between two (both
+flying straight between them; both fail; judged before landing in the same
+picture, so a loss of separation at the moment of landing counts),
+off-track when it leaves the boundary, or by timeout. An aircraft that has
+failed leaves the episode; one that landed rolls out on the runway (the
+simulator flags it ``on_runway``) and stays traffic until it turns off: it
+occupies the runway and counts for everybody's separation. Scripted and
+human aircraft are traffic: they are not judged, but they can cause a loss
+of separation.
 """
 
 import dataclasses
@@ -170,7 +174,9 @@ class EpisodeJudge:
         self.approach = {ident: landing.ApproachProgress() for ident in self.runway}
         self.previous = {}         # id -> (t, x, y) at the last picture
         self.outcome = {}          # id -> (outcome, time, detail)
-        self.tracks = {}           # id -> list of (t, x, y, z)
+        self.tracks = {}           # id -> list of (t, x, y, z) while it flies (to its landing)
+        self.rollouts = {}         # id -> list of (t, x, y, z) on the runway after landing
+        self.landed_at = {}        # id -> sim time it landed
         self.steps = {a.id: 0 for a in scenario.autonomous()}
         self.start_time = None
 
@@ -188,15 +194,18 @@ class EpisodeJudge:
 
     def update(self, t, states, decision=False):
         """Feed one picture (t [s], dicts with id, position, heading and, when
-        known, velocity (ground, [m/s]) and vertical_rate [m/s]).
+        known, velocity (ground, [m/s]), vertical_rate [m/s] and on_runway).
         Returns the outcomes decided at this picture: [(id, outcome, detail)]."""
         if self.start_time is None:
             self.start_time = t
-        present = [s for s in states if self.active(s["id"])]
+        present = [s for s in states if self.active(s["id"]) and not s.get("on_runway")]
+        on_runway = [s for s in states if s.get("on_runway")]
         for s in present:
             self.tracks.setdefault(s["id"], []).append((t, *(float(v) for v in s["position"])))
             if decision and s["id"] in self.steps:
                 self.steps[s["id"]] += 1
+        for s in on_runway:
+            self.rollouts.setdefault(s["id"], []).append((t, *(float(v) for v in s["position"])))
         decided = []
 
         def decide(ident, outcome, detail):
@@ -218,10 +227,11 @@ class EpisodeJudge:
                 landed.add(ident)
             elif self.airport.outside_boundary(x, y, z):
                 outside.add(ident)
-        # Loss of separation between any two aircraft still in the episode,
-        # before landings (landing does not excuse it), at this picture and
-        # since the last one (both flying straight between them).
-        live = [s for s in present if self.active(s["id"]) or s["id"] not in self.runway]
+        # Loss of separation between any two aircraft in the episode (those
+        # on the runway included), before landings (landing does not excuse
+        # it), at this picture and since the last one (both flying straight
+        # between them).
+        live = [s for s in present if self.active(s["id"]) or s["id"] not in self.runway] + on_runway
         for i in range(len(live)):
             for j in range(i + 1, len(live)):
                 a, b = live[i], live[j]
@@ -229,10 +239,24 @@ class EpisodeJudge:
                 if d < self.separation:
                     for me, other in ((a, b), (b, a)):
                         decide(me["id"], "loss_of_separation", "%.0f m from aircraft %d" % (d, other["id"]))
-        self.previous = {s["id"]: (t, s["position"][0], s["position"][1]) for s in present}
+        self.previous = {s["id"]: (t, s["position"][0], s["position"][1]) for s in live}
+        occupants = [(s["id"], float(s["position"][0]), float(s["position"][1])) for s in on_runway]
         for ident in sorted(landed):
+            r = self.runway[ident]
+            blocking = [o for o in occupants if o[0] != ident and self.airport.on_runway(r, o[1], o[2])]
+            if blocking:
+                other = blocking[0][0]
+                since = t - self.landed_at[other] if other in self.landed_at else None
+                decide(ident, "runway_conflict", "landed on runway %s while aircraft %d was on it%s" % (
+                    self.specs[ident].runway, other, "" if since is None else " (it landed %.0f s before)" % since))
+                continue
             decide(ident, "success", "landed on runway %s after a %.2f km established final" % (
                 self.specs[ident].runway, self.approach[ident].established_since / 1000.0))
+            if self.outcome[ident][0] == "success":
+                self.landed_at[ident] = t
+                # The runway is occupied from now on, for anyone landing in this same picture too.
+                x, y = (float(v) for v in next(s for s in present if s["id"] == ident)["position"][:2])
+                occupants.append((ident, x, y))
         for ident in sorted(outside):
             decide(ident, "off_track", "left the %.0f km boundary" % (self.airport.boundary_radius / 1000))
         if t - self.start_time >= self.max_time:
@@ -247,7 +271,11 @@ class EpisodeJudge:
         """One result row per autonomous aircraft (see metrics.aggregate).
         references: {id: (M, 3) reference path}; latencies: {id: [ms, ...]}."""
         tracks = {i: (np.array(v)[:, 0], np.array(v)[:, 1:4]) for i, v in self.tracks.items() if v}
-        sep = metrics.separation_figures(tracks, self.separation)
+        # Separation counts the roll-outs too: a landed aircraft is still traffic.
+        whole = {i: np.array(self.tracks.get(i, []) + self.rollouts.get(i, []))
+                 for i in set(self.tracks) | set(self.rollouts)}
+        sep = metrics.separation_figures({i: (v[:, 0], v[:, 1:4]) for i, v in whole.items() if len(v)},
+                                         self.separation)
         out = []
         for ident in sorted(self.runway):
             outcome, t_end, detail = self.outcome.get(ident, ("timeout", None, "episode stopped"))

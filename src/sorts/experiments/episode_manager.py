@@ -6,7 +6,9 @@ episode index, or a scenario YAML), tells each planner its goal (rosparams
 ~planner_namespace % aircraft id, default /planner_<id>/sorts_planner, which
 the planner node re-reads at every decision), resets the simulator with the scenario's
 wind and time held at 0, spawns the aircraft, releases the clock, judges every
-traffic picture, removes aircraft that landed or failed and confirms the
+traffic picture, hands aircraft that landed to the simulator's roll-out
+(/flight_sim/land: they stay traffic on the runway until they turn off),
+removes aircraft that failed and confirms the
 picture on /flight_sim/judged (in lockstep with ~wait_for_judge the simulator
 waits for that, so removals take effect at a defined picture), freezes the
 simulator again once all are decided, and writes the episode's rows,
@@ -32,7 +34,7 @@ from sorts.viz import event_log
 from sorts.maps import reference_paths
 from sorts.msg import AircraftCommand, Event, PlannerDecision, Traffic
 from sorts.paths import config_path
-from sorts.srv import RemoveAircraft, ResetSimulation, SpawnAircraft
+from sorts.srv import LandAircraft, RemoveAircraft, ResetSimulation, SpawnAircraft
 
 
 class EpisodeManager:
@@ -79,7 +81,8 @@ class EpisodeManager:
         rospy.Subscriber("/aircraft_command", AircraftCommand, self.on_command, queue_size=100)
         self.events = rospy.Publisher("/sorts/events", Event, queue_size=100)
         self.judged = rospy.Publisher("/flight_sim/judged", Time, queue_size=1000)
-        for name in ("/flight_sim/reset", "/flight_sim/spawn", "/flight_sim/remove", "/flight_sim/release"):
+        for name in ("/flight_sim/reset", "/flight_sim/spawn", "/flight_sim/remove", "/flight_sim/land",
+                     "/flight_sim/release"):
             rospy.wait_for_service(name, timeout=60.0)
         # Episodes must not start before the planners and their intent model
         # are up, or the first decisions would differ from run to run.
@@ -89,6 +92,7 @@ class EpisodeManager:
         self.reset = rospy.ServiceProxy("/flight_sim/reset", ResetSimulation)
         self.spawn = rospy.ServiceProxy("/flight_sim/spawn", SpawnAircraft)
         self.remove = rospy.ServiceProxy("/flight_sim/remove", RemoveAircraft)
+        self.land = rospy.ServiceProxy("/flight_sim/land", LandAircraft)
         self.release = rospy.ServiceProxy("/flight_sim/release", Trigger)
 
     @staticmethod
@@ -186,11 +190,11 @@ class EpisodeManager:
             last_t = t
             self.log.write("TRAFFIC", event_log.traffic_to_lcm(pic))
             states = [{"id": a.id, "position": (a.position.x, a.position.y, a.position.z), "heading": a.heading,
-                       "velocity": (a.velocity.x, a.velocity.y), "vertical_rate": a.vertical_rate}
-                      for a in pic.aircraft]
+                       "velocity": (a.velocity.x, a.velocity.y), "vertical_rate": a.vertical_rate,
+                       "on_runway": a.on_runway} for a in pic.aircraft]
             for ident, outcome, detail in judge.update(t, states, pic.decision):
                 self.event(t, outcome, ident, detail)
-                self.remove(id=ident)
+                self.leave(ident, outcome, sc)
             if not judge.done():
                 self.judged.publish(Time(data=pic.header.stamp))
         # Freeze the simulator while the results are written (the next episode resets it anyway).
@@ -215,6 +219,17 @@ class EpisodeManager:
                                  {a.id: a.role for a in sc.aircraft})
         self.plot(index, sc, judge)
         return rows, last_t, time.monotonic() - wall_start
+
+    def leave(self, ident, outcome, sc):
+        """A landed aircraft rolls out (it stays traffic on the runway); any
+        other decided aircraft leaves the simulator."""
+        if outcome == "success":
+            runway = next(a.runway for a in sc.aircraft if a.id == ident)
+            reply = self.land(id=ident, runway=runway)
+            if reply.ok:
+                return
+            rospy.logwarn("episode manager: aircraft %d cannot roll out (%s); removing it", ident, reply.message)
+        self.remove(id=ident)
 
     def plot(self, index, sc, judge):
         from sorts.viz import plots

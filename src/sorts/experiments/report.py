@@ -13,7 +13,8 @@ import os
 # project quotes: SoRTS success rate [%] by number of aircraft. Others: n/a.
 PAPER = {("sorts", 2): {"success": 96.5}, ("sorts", 3): {"success": 89.7}, ("sorts", 4): {"success": 71.0}}
 
-COLUMNS = ("agents", "algorithm", "episodes", "success %", "LS %", "timeout %", "off-track %", "RE km (closest)",
+COLUMNS = ("agents", "algorithm", "episodes", "success %", "LS %", "runway conflict %", "timeout %", "off-track %",
+           "RE km (closest)",
            "RE km (index-aligned)", "to real arrival km (median / p90)", "flew downwind % (pattern entries)",
            "established final km (median)", "final < 0.5 km %", "downwind alt. dev. m (median)",
            "crossed field low %", "paper success %")
@@ -84,21 +85,22 @@ def table(results, reference=None):
         approach = m.get("_approach") or {}
         lines.append(_row(
             ["%d" % m["agents"], m["planner"], "%d" % m["episodes"], _pct(m["success_rate"]), _pct(m["los_rate"]),
-             _pct(m["timeout_rate"]), _pct(m["offtrack_rate"]), _km(m.get("reference_error_km")),
+             # Runs from before landed aircraft occupied the runway have no such outcome.
+             _pct(m.get("runway_conflict_rate")), _pct(m["timeout_rate"]), _pct(m["offtrack_rate"]), _km(m.get("reference_error_km")),
              _km(m.get("reference_error_aligned_km"))]
             + _approach_cells(approach, _median_p90(approach.get("real_distance_km")))
             + ["%.1f" % paper if paper is not None else "n/a"]))
     if reference is not None:
         # Not an experiment: no outcomes, no reference path; its distance to
         # itself is 0 by definition, so it is not shown.
-        lines.append(_row(["-", "real pilots (TrajAir, %d arrival%s)" % (reference["landed"], "" if reference["landed"] == 1 else "s")] + ["-"] * 7
+        lines.append(_row(["-", "real pilots (TrajAir, %d arrival%s)" % (reference["landed"], "" if reference["landed"] == 1 else "s")] + ["-"] * 8
                           + _approach_cells(reference, "-") + ["-"]))
     return "\n".join(lines)
 
 
 def notes(results, reference=None, real_dir=None):
     """The lines under the table: what the columns mean, why a column is n/a."""
-    out = ["LS: loss of separation; RE: reference error of successful aircraft. The landing columns are over "
+    out = ["LS: loss of separation; runway conflict: landed while another aircraft was on the runway; RE: reference error of successful aircraft. The landing columns are over "
            "successful aircraft (README, \"Metrics\"): to real arrival: mean horizontal distance, within 4 km of "
            "the field, to the real pilots' arrival from the same entry direction to the same runway (median / "
            "p90 over aircraft); flew downwind: 20 s or more on a downwind leg, over entries that are not "

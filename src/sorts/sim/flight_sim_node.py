@@ -16,7 +16,9 @@ Subscribes
                        the picture of that stamp (lockstep with ~wait_for_judge)
 Services
   /flight_sim/spawn, /flight_sim/remove, /flight_sim/reset (hold: time stays at
-  0 until /flight_sim/release, std_srvs/Trigger)
+  0 until /flight_sim/release, std_srvs/Trigger), /flight_sim/land (a landed
+  aircraft rolls out on the runway, on_runway in the picture, and leaves
+  when it turns off: a "vacated" event)
 
 Clock modes (~clock_mode): `realtime` paces sim time to the wall clock times
 ~real_time_factor; `lockstep` runs as fast as it can and, at every decision
@@ -57,7 +59,7 @@ from sorts.sim import simulator
 from sorts.traffic import trajair
 from sorts.sim.flight_dynamics import KT, Wind
 from sorts.msg import AircraftCommand, AircraftState, Event, SimStatus, Traffic
-from sorts.srv import (RemoveAircraft, RemoveAircraftResponse, ResetSimulation, ResetSimulationResponse,
+from sorts.srv import (LandAircraft, LandAircraftResponse, RemoveAircraft, RemoveAircraftResponse, ResetSimulation, ResetSimulationResponse,
                        SpawnAircraft, SpawnAircraftResponse)
 
 FPM = 0.3048 / 60.0
@@ -88,6 +90,7 @@ def state_message(state, stamp, frame_id):
     m.velocity.x, m.velocity.y, m.velocity.z = (float(v) for v in state["velocity"])
     m.heading, m.airspeed = state["heading"], state["airspeed"]
     m.bank, m.vertical_rate = state["bank"], state["vertical_rate"]
+    m.on_runway = bool(state.get("on_runway", False))
     return m
 
 
@@ -158,6 +161,7 @@ class FlightSimNode:
         rospy.Subscriber("/flight_sim/judged", Time, self.on_judged, queue_size=1000)
         rospy.Service("/flight_sim/spawn", SpawnAircraft, self.on_spawn)
         rospy.Service("/flight_sim/remove", RemoveAircraft, self.on_remove)
+        rospy.Service("/flight_sim/land", LandAircraft, self.on_land)
         rospy.Service("/flight_sim/reset", ResetSimulation, self.on_reset)
         rospy.Service("/flight_sim/release", Trigger, self.on_release)
         for spec in rospy.get_param("~aircraft", []):
@@ -214,6 +218,19 @@ class FlightSimNode:
         rospy.loginfo("flight_sim: removed aircraft %d", req.id)
         self.event("removed", req.id, "by request")
         return RemoveAircraftResponse(True, "")
+
+    def on_land(self, req):
+        runway = self.airport.runway_index(req.runway)
+        if runway < 0:
+            return LandAircraftResponse(False, "unknown runway %r" % req.runway)
+        with self.lock:
+            try:
+                self.sim.land(req.id, runway)
+            except ValueError as e:
+                return LandAircraftResponse(False, str(e))
+        rospy.loginfo("flight_sim: aircraft %d landed on runway %s; rolling out", req.id, req.runway)
+        self.event("rollout", req.id, "on runway %s" % req.runway)
+        return LandAircraftResponse(True, "")
 
     def on_reset(self, req):
         wind = None
@@ -303,9 +320,9 @@ class FlightSimNode:
     def on_command(self, msg):
         with self.lock:
             if self.mode == "lockstep" and msg.mode == AircraftCommand.MODE_PRIMITIVE:
-                if msg.aircraft_id not in self.sim.aircraft:
-                    # Its aircraft left (landed, failed, reset) while it planned, or
-                    # at this very picture: nothing to fly.
+                if msg.aircraft_id not in self.sim.aircraft or self.sim.on_runway(msg.aircraft_id):
+                    # Its aircraft left or landed (failed, reset, rolling out) while it
+                    # planned, or at this very picture: nothing to fly.
                     rospy.logdebug("flight_sim: answer for aircraft %d, which has left", msg.aircraft_id)
                     return
                 if not (self.accepting and msg.decision_stamp == self.pending_stamp):
@@ -361,9 +378,9 @@ class FlightSimNode:
             if self.mode == "lockstep":  # sim time for the nodes' clocks, once per picture
                 self.clock_pub.publish(Clock(clock=stamp))
             states = self.sim.states()
-            for t, ident, text in self.sim.events:
+            for t, ident, kind, text in self.sim.events:
                 rospy.loginfo("flight_sim: t=%.1f aircraft %d: %s", t, ident, text)
-                self.event("track_end", ident, text, t)
+                self.event(kind, ident, text, t)
             self.sim.events.clear()
             if decision:
                 self.pending_stamp = stamp
@@ -416,8 +433,8 @@ class FlightSimNode:
             with self.lock:
                 if self.epoch != epoch:
                     return
-                waiting = [i for i in self.misses if i in self.sim.aircraft and i not in self.answered] \
-                    if decision else []
+                waiting = [i for i in self.misses if i in self.sim.aircraft and not self.sim.on_runway(i)
+                           and i not in self.answered] if decision else []
                 unjudged = self.wait_for_judge and self.judged_stamp != stamp
                 if not waiting and not unjudged:
                     self.accepting = False

@@ -9,6 +9,11 @@ Roles (as in sorts/AircraftState):
   kinematically, a human-pilot stand-in; it leaves when its track ends;
 * human: flies set-points from teleop, through the dynamics.
 
+Any aircraft that has landed (``land``, called by the episode manager when
+the judge decides a landing) rolls out on the runway kinematically
+(sorts.sim.rollout): it stays in the picture with ``on_runway`` set, takes
+no commands, and leaves when it turns off the runway.
+
 Bad commands never raise out of here: they are refused or clamped and the
 reason is returned, so the node can log it and keep running.
 """
@@ -19,6 +24,7 @@ import math
 import numpy as np
 
 from sorts.sim import autopilot
+from sorts.sim.rollout import Rollout
 from sorts.sim.flight_dynamics import FlightDynamics, FleetState, Wind
 
 AUTONOMOUS, SCRIPTED, HUMAN = 0, 1, 2
@@ -65,6 +71,7 @@ class Aircraft:
     position: np.ndarray = None
     velocity: np.ndarray = None
     primitive_id: int = -1
+    rollout: Rollout = None         # landed: rolling out on the runway (kinematic, index -1)
 
 
 def _finite(*values):
@@ -92,7 +99,7 @@ class Simulator:
         self.aircraft = {}
         if wind is not None:
             self.dynamics.wind = wind
-        self.events = []  # (time, aircraft id, text) since the last drain
+        self.events = []  # (time, aircraft id, kind, text) since the last drain
 
     def spawn(self, aircraft_id, role, position, heading, airspeed, script=None, script_time_offset=0.0):
         """Add an aircraft; raises ValueError with the reason when it cannot be."""
@@ -125,20 +132,58 @@ class Simulator:
         ac = self.aircraft.pop(aircraft_id, None)
         if ac is None:
             raise ValueError("unknown aircraft %d" % aircraft_id)
+        self._leave_fleet(ac)
+
+    def _leave_fleet(self, ac):
+        """The dynamics stop flying `ac` (its fleet row goes; later rows move up)."""
         if ac.index >= 0:
             self.fleet.remove(ac.index)
             for other in self.aircraft.values():
                 if other.index > ac.index:
                     other.index -= 1
+            ac.index = -1
+
+    def land(self, aircraft_id, runway):
+        """The aircraft has landed on runway index `runway`: from now on it
+        rolls out along the runway (sorts.sim.rollout) and leaves the
+        simulator when it turns off. Raises ValueError for an unknown
+        aircraft or runway, or one that is on the runway already."""
+        ac = self.aircraft.get(aircraft_id)
+        if ac is None:
+            raise ValueError("unknown aircraft %d" % aircraft_id)
+        if not 0 <= runway < len(self.airport.runways):
+            raise ValueError("unknown runway index %d" % runway)
+        if ac.rollout is not None:
+            raise ValueError("aircraft %d is on the runway already" % aircraft_id)
+        if ac.index >= 0:
+            position, velocity = self.fleet.position[ac.index].copy(), self.fleet.ground_velocity[ac.index].copy()
+            self._leave_fleet(ac)
+        else:
+            position, velocity = ac.position, ac.velocity
+        ac.script, ac.reference, ac.setpoints, ac.primitive_id = None, None, None, -1
+        ac.rollout = Rollout.on_runway(self.airport, runway, position, velocity, self.time)
+        ac.position, ac.velocity, _ = ac.rollout.state_at(self.time)
+
+    def on_runway(self, aircraft_id):
+        ac = self.aircraft.get(aircraft_id)
+        return ac is not None and ac.rollout is not None
 
     # ---- commands ----------------------------------------------------------
+    def _refuse(self, ac, aircraft_id):
+        if ac is None:
+            return "unknown aircraft %d" % aircraft_id
+        if ac.rollout is not None:
+            return "aircraft %d has landed and takes no commands" % aircraft_id
+        if ac.role == SCRIPTED:
+            return "aircraft %d is scripted and takes no commands" % aircraft_id
+        return ""
+
     def command_primitive(self, aircraft_id, primitive_id):
         """Fly a primitive from the aircraft's current pose. Returns (ok, reason)."""
         ac = self.aircraft.get(aircraft_id)
-        if ac is None:
-            return False, "unknown aircraft %d" % aircraft_id
-        if ac.role == SCRIPTED:
-            return False, "aircraft %d is scripted and takes no commands" % aircraft_id
+        refused = self._refuse(ac, aircraft_id)
+        if refused:
+            return False, refused
         if not 0 <= primitive_id < self.library.size:
             return False, "primitive %d outside 0..%d" % (primitive_id, self.library.size - 1)
         i = ac.index
@@ -153,10 +198,9 @@ class Simulator:
         """Hold set-points; out-of-envelope values are clamped. Returns (ok, reason);
         reason is non-empty when something was clamped."""
         ac = self.aircraft.get(aircraft_id)
-        if ac is None:
-            return False, "unknown aircraft %d" % aircraft_id
-        if ac.role == SCRIPTED:
-            return False, "aircraft %d is scripted and takes no commands" % aircraft_id
+        refused = self._refuse(ac, aircraft_id)
+        if refused:
+            return False, refused
         if not _finite(airspeed, bank, vertical_rate):
             return False, "set-points with NaN or infinite values"
         clamped = tuple(float(v) for v in self.dynamics.clamp_commands(airspeed, bank, vertical_rate))
@@ -183,11 +227,17 @@ class Simulator:
         self.time += self.dt
         self.steps += 1
         for ac in list(self.aircraft.values()):
-            if ac.role == SCRIPTED:
+            if ac.rollout is not None:
+                ac.position, ac.velocity, vacated = ac.rollout.state_at(self.time)
+                if vacated:
+                    self.remove(ac.id)
+                    self.events.append((self.time, ac.id, "vacated", "turned off the runway %.0f s after landing"
+                                        % (self.time - ac.rollout.started)))
+            elif ac.role == SCRIPTED:
                 ac.position, ac.velocity, finished = ac.script.state_at(self.time - ac.script_start)
                 if finished:
                     self.remove(ac.id)
-                    self.events.append((self.time, ac.id, "scripted track ended; aircraft removed"))
+                    self.events.append((self.time, ac.id, "track_end", "scripted track ended; aircraft removed"))
 
     def advance(self, seconds):
         for _ in range(int(round(seconds / self.dt))):
@@ -204,12 +254,19 @@ class Simulator:
                                 velocity=self.fleet.ground_velocity[i].copy(), heading=float(self.fleet.heading[i]),
                                 airspeed=float(self.fleet.airspeed[i]), bank=float(self.fleet.bank[i]),
                                 vertical_rate=float(self.fleet.vertical_rate[i]), primitive_id=ac.primitive_id,
-                                on_ground=bool(self.fleet.on_ground[i])))
+                                on_ground=bool(self.fleet.on_ground[i]), on_runway=False))
+            elif ac.rollout is not None:
+                v = ac.velocity
+                out.append(dict(id=ac.id, role=ac.role, position=ac.position.copy(), velocity=v.copy(),
+                                heading=float(math.atan2(ac.rollout.direction[1], ac.rollout.direction[0])),
+                                airspeed=float(np.hypot(v[0], v[1])), bank=0.0, vertical_rate=0.0, primitive_id=-1,
+                                on_ground=True, on_runway=True))
             else:
                 v = ac.velocity
                 wind = self.dynamics.wind.steady
                 air = v - wind
                 out.append(dict(id=ac.id, role=ac.role, position=ac.position.copy(), velocity=v.copy(),
                                 heading=float(math.atan2(air[1], air[0])), airspeed=float(np.linalg.norm(air)),
-                                bank=0.0, vertical_rate=float(v[2]), primitive_id=-1, on_ground=False))
+                                bank=0.0, vertical_rate=float(v[2]), primitive_id=-1, on_ground=False,
+                                on_runway=False))
         return out

@@ -19,7 +19,7 @@ ALTITUDE_STEP = 25.0 * FT
 
 @dataclasses.dataclass
 class NoiseConfig:
-    horizontal_sigma_m: tuple = (3.0, 25.0)  # per-aircraft range of the horizontal error's std
+    horizontal_sigma_m: tuple = (1.0, 8.0)   # per-aircraft range of the horizontal error's std
     correlation_s: float = 5.0               # time constant of the horizontal error
     altitude_jitter_m: float = 3.0           # before quantisation to 25 ft
     drop_probability: float = 0.01           # a single sample missing

@@ -77,7 +77,7 @@ def sample_pilot(rng, airport):
         max_bank=math.radians(rng.uniform(20.0, 30.0)), turn_gain=rng.uniform(0.25, 0.5),
         descent_rate=rng.uniform(400.0, 900.0) * FPM, climb_rate=rng.uniform(500.0, 1000.0) * FPM,
         accel=rng.uniform(0.4, 1.0), downwind_offset=offset, base_extension=base,
-        pattern_altitude_offset=rng.normal(0.0, 25.0), glide_angle=math.radians(rng.uniform(3.0, 6.0)),
+        pattern_altitude_offset=rng.normal(0.0, 25.0), glide_angle=math.radians(rng.uniform(2.75, 3.75)),
         entry_leg=rng.uniform(1200.0, 3000.0), end_before_threshold=end)
 
 

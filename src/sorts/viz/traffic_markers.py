@@ -78,7 +78,8 @@ class TrafficMarkers:
                                  ColorRGBA(1.0, 1.0, 1.0, 1.0))
             label.pose.position = Point(ac.position.x, ac.position.y + 0.5 * self.separation, ac.position.z + 100.0)
             label.scale.z = 350.0
-            label.text = "%d %s %.0f ft" % (ac.id, ROLE_NAMES.get(ac.role, "?"), ac.position.z / 0.3048)
+            label.text = "%d %s %s" % (ac.id, ROLE_NAMES.get(ac.role, "?"),
+                                       "landed, on the runway" if ac.on_runway else "%.0f ft" % (ac.position.z / 0.3048))
             out.markers.append(label)
 
             path = self._marker(frame, traffic.header.stamp, "trail", ac.id, Marker.LINE_STRIP,

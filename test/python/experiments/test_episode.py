@@ -95,6 +95,64 @@ def test_a_cut_in_does_not_land_and_separation_is_judged_before_landing(kbtp):
     assert decided[1] == ("loss_of_separation", 45)
 
 
+def _rolling(kbtp, ident, t, landed_t, speed=40.0):
+    """Aircraft `ident` landed on 26 at landed_t and rolls west along the runway."""
+    from sorts.sim.rollout import Rollout
+
+    r = Rollout.on_runway(kbtp, kbtp.runway_index("26"), (1470.0, 0.0, kbtp.field_elevation), (-speed, 0.0), landed_t)
+    position, velocity, _ = r.state_at(t)
+    s = state(ident, *position, math.pi, velocity=tuple(velocity[:2]))
+    s["on_runway"] = True
+    return s
+
+
+def test_landing_on_an_occupied_runway_is_a_runway_conflict(kbtp):
+    sc = episode.Scenario("t", [episode.AircraftSpec(0, runway="26"), episode.AircraftSpec(1, runway="26")])
+    judge = episode.EpisodeJudge(kbtp, sc, separation=500.0, max_time=300.0)
+    # 0 lands at t = 45 and rolls out; 1 flies the same final 1.2 km behind
+    # (27 s at 45 m/s, less than the occupancy time) and lands on it.
+    occupancy = kbtp.runway_use.occupancy
+    assert 27.0 < occupancy
+    decided = {}
+    for t in range(0, 80):
+        states = [on_final_26(kbtp, 1, t, start=3200.0)]
+        if t <= 45:
+            states.append(on_final_26(kbtp, 0, t))
+        elif t - 45 < occupancy:
+            states.append(_rolling(kbtp, 0, float(t), 45.0))
+        for ident, outcome, detail in judge.update(float(t), states):
+            decided[ident] = (outcome, t, detail)
+    assert decided[0][:2] == ("success", 45)
+    assert decided[1][:2] == ("runway_conflict", 72)
+    assert "while aircraft 0 was on it (it landed 27 s before)" in decided[1][2]
+    rows = {r["aircraft"]: r for r in judge.rows()}
+    assert rows[1]["outcome"] == "runway_conflict"
+    # The roll-out counts for separation: 1 came within 1.2 km of 0 rolling ahead of it.
+    assert rows[1]["closest_approach_m"] < 1300.0
+
+
+def test_landing_after_the_runway_is_vacated_succeeds_and_a_landed_aircraft_stays_traffic(kbtp):
+    sc = episode.Scenario("t", [episode.AircraftSpec(0, runway="26"), episode.AircraftSpec(1, runway="26"),
+                                episode.AircraftSpec(2, runway="26")])
+    judge = episode.EpisodeJudge(kbtp, sc, separation=500.0, max_time=300.0)
+    occupancy = kbtp.runway_use.occupancy
+    decided = {}
+    for t in range(0, 120):
+        # 1 is 3 km behind 0 (67 s): the runway is free again when it lands.
+        # 2 crosses over the runway at 100 m 10 s after 0 landed: a loss of
+        # separation with the aircraft on the runway, which is still traffic.
+        states = [on_final_26(kbtp, 1, t, start=5000.0), state(2, 1300.0, -3000.0 + 55.0 * t, 480.0, math.pi / 2)]
+        if t <= 45:
+            states.append(on_final_26(kbtp, 0, t))
+        elif t - 45 < occupancy:
+            states.append(_rolling(kbtp, 0, float(t), 45.0))
+        for ident, outcome, _ in judge.update(float(t), states):
+            decided.setdefault(ident, (outcome, t))
+    assert decided[0] == ("success", 45)
+    assert decided[2][0] == "loss_of_separation" and decided[2][1] > 45
+    assert decided[1] == ("success", 112)
+
+
 def test_separation_is_judged_between_pictures(kbtp):
     # Passing 490 m apart between two pictures 2 s apart, 500.1 m at both pictures.
     sc = episode.Scenario("t", [episode.AircraftSpec(0), episode.AircraftSpec(1)])

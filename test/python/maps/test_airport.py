@@ -46,3 +46,14 @@ def test_markers_cover_the_model(kbtp):
     assert {m.text for m in by_ns["runway_number"]} == {"08", "26"}
     assert len(by_ns["entry_direction"]) == 8
     assert all(m.header.frame_id == "map" for m in markers)
+
+
+def test_runway_use_from_python(kbtp):
+    # config/airport.yaml's runway_use, and the strip shared by 08 and 26.
+    assert kbtp.runway_use.occupancy == 40.0 and kbtp.runway_use.exit_speed == 8.0
+    r08, r26 = kbtp.runway_index("08"), kbtp.runway_index("26")
+    assert kbtp.same_strip(r08, r26)
+    assert kbtp.on_runway(r26, 700.0, 20.0) and kbtp.on_runway(r08, 700.0, 20.0)
+    assert not kbtp.on_runway(r26, 700.0, 200.0) and not kbtp.on_runway(r26, 2500.0, 0.0)
+    with pytest.raises(IndexError):
+        kbtp.on_runway(5, 0.0, 0.0)

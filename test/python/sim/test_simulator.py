@@ -64,4 +64,34 @@ def test_scripted_replay_then_leaves(sim):
     sim.remove(6)  # indices of the rest stay consistent
     sim.advance(21.0)
     assert sim.states() == []
-    assert any("ended" in text for _, _, text in sim.events)
+    assert any(kind == "track_end" and "ended" in text for _, _, kind, text in sim.events)
+
+
+def test_a_landed_aircraft_rolls_out_on_the_runway_then_turns_off(sim, kbtp):
+    r26 = kbtp.runway_index("26")
+    use = kbtp.runway_use
+    # Flying west over runway 26's threshold, and one more aircraft flying on.
+    sim.spawn(1, simulator.AUTONOMOUS, [1480.0, 5.0, kbtp.field_elevation + 5.0], math.pi, 80 * KT)
+    sim.spawn(2, simulator.AUTONOMOUS, [0.0, 4000.0, 700.0], 0.0, 80 * KT)
+    sim.land(1, r26)
+    with pytest.raises(ValueError, match="on the runway already"):
+        sim.land(1, r26)
+    with pytest.raises(ValueError, match="unknown runway"):
+        sim.land(2, 7)
+    assert sim.command_primitive(1, 0) == (False, "aircraft 1 has landed and takes no commands")
+    assert not sim.command_setpoints(1, 40.0, 0.0, 0.0)[0]
+    xs = []
+    for _ in range(int(use.occupancy) - 1):
+        sim.advance(1.0)
+        by_id = {s["id"]: s for s in sim.states()}
+        rolling = by_id[1]
+        assert rolling["on_runway"] and not by_id[2]["on_runway"]
+        assert rolling["position"][2] == kbtp.field_elevation and abs(rolling["position"][1]) < 1e-9
+        assert kbtp.on_runway(r26, *rolling["position"][:2])
+        xs.append(rolling["position"][0])
+    speeds = -np.diff(xs)
+    assert np.all(speeds > 0) and np.all(np.diff(speeds) < 0)  # westwards, slowing down
+    assert speeds[-1] > use.exit_speed - 1e-6
+    sim.advance(2.0)
+    assert [s["id"] for s in sim.states()] == [2]  # it turned off; the other flies on
+    assert any(kind == "vacated" and ident == 1 for _, ident, kind, _ in sim.events)

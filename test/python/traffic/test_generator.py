@@ -88,6 +88,24 @@ def test_arrivals_end_aligned_in_the_goal_region(kbtp, scenes):
         assert start[2] > kbtp.pattern_altitude_msl() - 100.0
 
 
+def test_arrivals_fly_a_stabilised_approach_as_real_pilots_do(kbtp, scenes):
+    # Judged as the real TrajAir arrivals are (sorts.maps.landing, tracks
+    # that end before the threshold continued to it): all 16 real ones land,
+    # established from a median 1.6 km out. Generated pilots mostly do the
+    # same; a few overshoot a tight base or end their track high.
+    from sorts.maps import landing
+
+    runs = []
+    arrivals = _arrivals(scenes)
+    for a in arrivals:
+        index, progress, _ = landing.track_landing(kbtp, kbtp.runway_index(a.plan.runway), a.track.xyz,
+                                                   recorded=True)
+        if index is not None:
+            runs.append(progress.established_since)
+    assert len(runs) >= 0.75 * len(arrivals), "%d of %d land" % (len(runs), len(arrivals))
+    assert 1000.0 < np.median(runs) < 2500.0
+
+
 def test_patterns_are_left_traffic(kbtp, scenes):
     assert kbtp.runways[kbtp.runway_index("08")].pattern_normal()[1] > 0      # 08's pattern north
     assert kbtp.runways[kbtp.runway_index("26")].pattern_normal()[1] < 0      # 26's south
