@@ -67,7 +67,8 @@ airport:
     occupancy_s: 40.0               # touchdown to clear of the runway: 30-50 s for light singles
                                     # (FAA runway occupancy time studies of small aircraft)
     exit_speed_mps: 8.0             # ~15 kt at a taxiway turn-off
-    strip_half_width_m: 60.0        # runway 08/26 is 100 ft wide; its safety area 120 ft either side
+    strip_half_width_m: 60.0        # from the centreline, and as far beyond each end: the 100 ft wide
+                                    # runway, its taxiway turn-offs and ADS-B position error
   runways:
     - name: "08"
       threshold_m: [0.0, 0.0]

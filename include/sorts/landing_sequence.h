@@ -22,7 +22,8 @@ namespace sorts {
 
 struct LandingSequence {
   std::vector<double> to_go;        // per situation agent: [m] to touchdown; NaN on the runway
-  std::vector<double> expected_at;  // [s] sim time it would land flying on at its ground speed; NaN on the runway
+  std::vector<double> expected_at;  // [s] sim time it would land flying on at its airspeed (horizontal share:
+                                    // its ground speed in calm air); NaN on the runway
   std::vector<int> strip;           // its goal runway's strip: the lowest runway index sharing it
   std::vector<int> ids;
   // Does agent i land before agent j (both in the sequence, same strip)?

@@ -60,12 +60,14 @@ class CostMapValueModel : public ValueModel {
 // position (other aircraft: their entry direction is unknown, the nearest
 // arrival path is the most plausible one they fly).
 //
-// Phase: with an airport, the last circuit_zone metres of an arrival path
-// (base and final) and everything after its end (a missed landing, a go-
-// around) are guided by the runway's pattern circuit instead
-// (sorts/pattern_circuit.h): an aircraft that is past the end of its
-// arrival path without having landed is led around the pattern to a final
-// on the glide path, rather than back to the path's last point.
+// Phase: with an airport, an aircraft whose closest point on its arrival
+// path lies within the last circuit_zone metres of it (base and final, and
+// past its end: a missed landing, a go-around over the runway) is guided by
+// the runway's pattern circuit instead (sorts/pattern_circuit.h): led on
+// around the pattern to a final on the glide path, rather than back to the
+// path's last point. (Once a go-around has flown the crosswind onto the
+// downwind its closest point may lie farther up the arrival path again,
+// whose downwind then guides it.)
 class PathReferenceModel : public ReferenceModel {
  public:
   static constexpr double kDefaultTemperature = 100.0;  // [m]
@@ -74,6 +76,8 @@ class PathReferenceModel : public ReferenceModel {
   // pattern altitude within 100 ft and the glide path tighter still, but strays
   // 300 m sideways at ease. The model itself defaults to 1 (plain 3D distance).
   static constexpr double kPilotVerticalWeight = 4.0;
+  // And its kernel temperature near the runway (~reference/circuit_temperature_m) [m].
+  static constexpr double kPilotCircuitTemperature = 50.0;
 
   // Throws std::invalid_argument for a non-positive or non-finite temperature.
   PathReferenceModel(const ReferencePathSet& paths, double temperature = kDefaultTemperature);

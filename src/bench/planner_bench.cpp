@@ -238,6 +238,7 @@ int main(int argc, char** argv) {
     const sorts::CostMapValueModel real_value(cost_map);
     sorts::PathReferenceModel real_reference(paths, airport);
     real_reference.set_vertical_weight(sorts::PathReferenceModel::kPilotVerticalWeight);
+    real_reference.set_circuit_temperature(sorts::PathReferenceModel::kPilotCircuitTemperature);
 
     // ROS master and intent service: use running ones, else start them.
     std::vector<Child> children;

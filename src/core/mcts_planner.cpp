@@ -77,8 +77,11 @@ void MctsPlanner::prepare(const Situation& s) {
   const int ego = s.ego_index();
   tree_agents_.assign(1, ego);
   if (config_.tree_agents == TreeAgentsRule::kAll) {
-    if (n > kMaxTreeAgents) {
-      throw std::invalid_argument("planner: " + std::to_string(n) + " aircraft do not fit one tree (at most " +
+    // Aircraft on the runway are never tree agents: they do not count.
+    const int flying = static_cast<int>(std::count_if(s.agents.begin(), s.agents.end(),
+                                                      [](const AgentInput& a) { return !a.on_runway(); }));
+    if (flying > kMaxTreeAgents) {
+      throw std::invalid_argument("planner: " + std::to_string(flying) + " aircraft do not fit one tree (at most " +
                                   std::to_string(kMaxTreeAgents) + "); use the closest-by-TCPA rule");
     }
     for (int i = 0; i < n; ++i) {

@@ -143,7 +143,8 @@ class PlannerNode {
         pnh_.param("reference/circuit_zone_m", sorts::PathReferenceModel::kDefaultCircuitZone));
     reference_->set_vertical_weight(
         pnh_.param("reference/vertical_weight", sorts::PathReferenceModel::kPilotVerticalWeight));
-    reference_->set_circuit_temperature(pnh_.param("reference/circuit_temperature_m", 50.0));
+    reference_->set_circuit_temperature(
+        pnh_.param("reference/circuit_temperature_m", sorts::PathReferenceModel::kPilotCircuitTemperature));
 
     // Planner constants: ~config/planner and ~config/baseline (config/planner.yaml
     // loaded as rosparams under ~config, since ~planner names the planner kind);

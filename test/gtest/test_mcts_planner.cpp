@@ -300,7 +300,8 @@ TEST(MctsPlanner, ATreeAircraftThatLandedOccupiesTheRunway) {
       EXPECT_GE(st[0].landed_at, st[1].landed_at + A().runway_use.occupancy);
     }
   }
-  EXPECT_GT(conflicts + after, 0);
+  EXPECT_GT(conflicts, 0);  // flying on down the final lands too soon behind it
+  EXPECT_GT(after, 0);      // a path that extends lands after it has cleared
 }
 
 // The landing sequence: the nearer to touchdown along the pattern circuit

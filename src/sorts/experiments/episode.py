@@ -231,6 +231,7 @@ class EpisodeJudge:
         # on the runway included), before landings (landing does not excuse
         # it), at this picture and since the last one (both flying straight
         # between them).
+        # (An aircraft decided off-track above for a non-finite state is out.)
         live = [s for s in present if self.active(s["id"]) or s["id"] not in self.runway] + on_runway
         for i in range(len(live)):
             for j in range(i + 1, len(live)):
