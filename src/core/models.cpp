@@ -104,7 +104,7 @@ void PathReferenceModel::distribution(const AgentKey& agent, const Pose& start, 
   // the others that matter; normalised so p_r is a distribution.
   // Near the runway (guided by the circuit) the kernel is sharper: on base and
   // final a pilot holds the centreline and glide path far tighter than en route.
-  const bool near_runway = guide->direction < 0;
+  const bool near_runway = !circuits_.empty() && guide >= circuits_.data() && guide < circuits_.data() + circuits_.size();
   const double inv_t = 1.0 / (near_runway ? circuit_temperature_ : temperature_);
   double sum = 0.0;
   for (int i = 0; i < n; ++i) {

@@ -49,6 +49,14 @@ sorts::Situation single(const sorts::AgentInput& ego) {
   return s;
 }
 
+// On runway 08's extended centreline `out` m before the threshold, on the
+// 3-degree glide path, heading down the runway at 80 kt (established over
+// its `history` seconds when they cover 1/4 mile).
+sorts::AgentInput on_final_08(int id, double out, bool ego, int history = 11) {
+  return fixtures::straight_agent(id, {-out, 0.0, A().field_elevation + out * std::tan(u::deg(3.0))}, 0.0,
+                                  u::knots(80), 0, ego, history);
+}
+
 double horizontal_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return (a.head<2>() - b.head<2>()).norm();
 }
@@ -220,9 +228,7 @@ TEST(MctsPlanner, LandsFromAnEstablishedFinal) {
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
   // 600 m out on runway 08's centreline on the 3 deg glide path, established
   // over its 11 s of history (410 m): one primitive crosses the threshold.
-  const double h = 600.0 * std::tan(u::deg(3.0));
-  const sorts::Decision d = planner.plan(
-      single(fixtures::straight_agent(1, {-600, 0, A().field_elevation + h}, 0.0, u::knots(80), 0, true)));
+  const sorts::Decision d = planner.plan(single(on_final_08(1, 600.0, true)));
   const sorts::SearchTree& t = planner.tree();
   const int child = t.edges(0)[d.primitive].child;
   ASSERT_GE(child, 0);
@@ -242,8 +248,7 @@ TEST(MctsPlanner, LandingOnAnOccupiedRunwayIsARunwayConflict) {
   sorts::PlannerConfig c;
   c.max_iterations = 300;
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
-  const double h = 600.0 * std::tan(u::deg(3.0));
-  sorts::Situation s = single(fixtures::straight_agent(1, {-600, 0, A().field_elevation + h}, 0.0, u::knots(80), 0, true));
+  sorts::Situation s = single(on_final_08(1, 600.0, true));
   s.time = 100.0;
   sorts::AgentInput rolling = fixtures::straight_agent(2, {200, 0, A().field_elevation}, 0.0, 30.0, 0, false);
   rolling.landed_at = 95.0;
@@ -279,12 +284,9 @@ TEST(MctsPlanner, ATreeAircraftThatLandedOccupiesTheRunway) {
   c.max_iterations = 600;
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
   sorts::Situation s;
-  const double gp = std::tan(u::deg(3.0));
   // Leader 600 m out, ego 1.8 km out (about 30 s behind at 80 kt): both established on 08's final.
-  s.agents.push_back(fixtures::straight_agent(1, {-1800, 0, A().field_elevation + 1800 * gp}, 0.0, u::knots(80), 0,
-                                              true, 30));
-  s.agents.push_back(fixtures::straight_agent(2, {-600, 0, A().field_elevation + 600 * gp}, 0.0, u::knots(80), 0,
-                                              false, 30));
+  s.agents.push_back(on_final_08(1, 1800.0, true, 30));
+  s.agents.push_back(on_final_08(2, 600.0, false, 30));
   const sorts::Decision d = planner.plan(s);
   ASSERT_EQ(d.tree_agent_ids.size(), 2u);
   const sorts::SearchTree& t = planner.tree();
@@ -340,11 +342,7 @@ TEST(MctsPlanner, TheAircraftBehindGivesWayToTheOneAhead) {
   Models m;
   sorts::PlannerConfig c;
   c.max_iterations = 600;
-  const double gp = std::tan(u::deg(3.0));
-  sorts::AgentInput ahead = fixtures::straight_agent(1, {-700, 0, A().field_elevation + 700 * gp}, 0.0, u::knots(80), 0,
-                                                     false, 30);
-  sorts::AgentInput behind = fixtures::straight_agent(2, {-1600, 0, A().field_elevation + 1600 * gp}, 0.0,
-                                                      u::knots(80), 0, false, 30);
+  const sorts::AgentInput ahead = on_final_08(1, 700.0, false, 30), behind = on_final_08(2, 1600.0, false, 30);
   for (int ego : {0, 1}) {
     sorts::Situation s;
     s.time = 10.0;
@@ -708,8 +706,7 @@ TEST(MctsPlanner, AnotherTreeAircraftThatLandsStopsMoving) {
   sorts::Situation s;
   s.agents.push_back(fixtures::straight_agent(1, {-2000, 3000, 700}, 0.0, 50.0, 0, true));
   // Established on 08's final, 600 m out on the glide path: its first move lands.
-  s.agents.push_back(fixtures::straight_agent(2, {-600, 0, A().field_elevation + 600.0 * std::tan(u::deg(3.0))}, 0.0,
-                                              u::knots(80), 0, false));
+  s.agents.push_back(on_final_08(2, 600.0, false));
   planner.plan(s);
   const sorts::SearchTree& t = planner.tree();
   int landed = 0;

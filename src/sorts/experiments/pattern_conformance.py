@@ -63,7 +63,6 @@ any finished run; `summarise` and `reference_row` give the per-folder and
 real-pilot figures that `sorts report` tabulates.
 """
 
-import collections
 import csv
 import dataclasses
 import glob
@@ -74,7 +73,7 @@ import warnings
 
 import numpy as np
 
-from sorts.experiments import metrics
+from sorts.experiments import metrics, results
 from sorts.maps import landing, reference_paths
 from sorts.traffic import trajair, track_labels
 
@@ -213,23 +212,6 @@ def approach(airport, runway, t, xyz, entry=None, real_xy=None, recorded=False):
                     is_straight_in(airport, runway, entry) if entry is not None else None, distance)
 
 
-def read_tracks_xyz(folder):
-    """{(episode, aircraft): (t [s] (n,), xyz [m] (n, 3))}, in time order, from
-    the episodes/ep_NNNN_tracks.csv files of an experiment folder
-    (results.write_tracks_csv's format; results.read_tracks_csv without z)."""
-    samples = collections.defaultdict(list)
-    for path in sorted(glob.glob(os.path.join(folder, "episodes", "ep_*_tracks.csv"))):
-        with open(path, newline="") as f:
-            for row in csv.DictReader(f):
-                samples[(int(row["episode"]), int(row["aircraft"]))].append(
-                    (float(row["t_s"]), float(row["x_m"]), float(row["y_m"]), float(row["z_m"])))
-    out = {}
-    for key, rows in samples.items():
-        a = np.array(sorted(rows))
-        out[key] = (a[:, 0], a[:, 1:4])
-    return out
-
-
 @dataclasses.dataclass(frozen=True)
 class RealArrival:
     name: str           # file name without .csv, e.g. arrival_from_NE_to_26
@@ -337,7 +319,7 @@ def summarise(airport, folder, real=None, per_aircraft=False):
     rows_path = os.path.join(folder, "episodes.csv")
     if not os.path.isfile(rows_path):
         return None
-    tracks = read_tracks_xyz(folder)
+    tracks = results.read_tracks_csv(folder)
     if not tracks:
         return None
     runways = {r.name: i for i, r in enumerate(airport.runways)}

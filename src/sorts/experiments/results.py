@@ -110,7 +110,7 @@ def write_tracks_csv(path, episode, tracks, roles):
 
 
 def read_tracks_csv(folder):
-    """{(episode, aircraft): (t [s] (n,), xy [m] (n, 2))}, in time order, from
+    """{(episode, aircraft): (t [s] (n,), xyz [m] (n, 3), z MSL)}, in time order, from
     the episodes/ep_NNNN_tracks.csv files of an experiment folder
     (write_tracks_csv's format)."""
     samples = collections.defaultdict(list)
@@ -118,9 +118,9 @@ def read_tracks_csv(folder):
         with open(path, newline="") as f:
             for row in csv.DictReader(f):
                 samples[(int(row["episode"]), int(row["aircraft"]))].append(
-                    (float(row["t_s"]), float(row["x_m"]), float(row["y_m"])))
+                    (float(row["t_s"]), float(row["x_m"]), float(row["y_m"]), float(row["z_m"])))
     out = {}
     for key, rows in samples.items():
         a = np.array(sorted(rows))
-        out[key] = (a[:, 0], a[:, 1:3])
+        out[key] = (a[:, 0], a[:, 1:4])
     return out
