@@ -310,6 +310,7 @@ int MctsPlanner::create_child(int parent, int action) {
     const Eigen::Vector3d p = start.position + Eigen::Vector3d(c0 * bx - s0 * by, s0 * bx + c0 * by,
                                                                library_.body_z()(action, k));
     const double heading = start.heading + spec.yaw_rate * library_.sample_time(k);
+    const double along_before = a.approach.last_along;
     if (advance_approach(airport_, runway, a.approach, p, heading, spec.vertical_rate)) {
       a.position = p;
       a.heading = units::wrap_angle(heading);
@@ -317,6 +318,21 @@ int MctsPlanner::create_child(int parent, int action) {
       a.status = a.landed_at < occupied_until(st, m, runway) ? AgentStatus::kRunwayConflict
                                                              : AgentStatus::kReachedGoal;
       break;
+    }
+    // Crossing the threshold low over the strip, descending, while it is
+    // occupied is a runway conflict too, established or not: the primitives
+    // only approximate the flown track (one the tree sees drift out of the
+    // final may still land, as the judge sees it), and a pilot goes around
+    // (climbs) rather than descend over an occupied runway.
+    if (low_over_threshold(runway, along_before, p, spec.vertical_rate)) {
+      const double at = root_time_ + library_.duration() * a.steps + library_.sample_time(k);
+      if (at < occupied_until(st, m, runway)) {
+        a.position = p;
+        a.heading = units::wrap_angle(heading);
+        a.landed_at = at;
+        a.status = AgentStatus::kRunwayConflict;
+        break;
+      }
     }
   }
   if (a.status == AgentStatus::kFlying) {
@@ -341,6 +357,15 @@ int MctsPlanner::create_child(int parent, int action) {
   nd.mover = static_cast<int8_t>(next);
   nd.kind = st[next].steps >= max_steps_ ? NodeKind::kHorizon : NodeKind::kPending;
   return c;
+}
+
+bool MctsPlanner::low_over_threshold(int runway, double along_before, const Eigen::Vector3d& p,
+                                     double vertical_rate) const {
+  const LandingCriteria& l = airport_.landing;
+  if (!(along_before > l.gate_along)) return false;  // also NaN: no previous sample
+  const FinalCoordinates c = final_coordinates(airport_, runway, p, 0.0);
+  return c.along <= l.gate_along && std::abs(c.cross) <= airport_.runway_use.strip_half_width &&
+         c.height <= l.above_glide_path && vertical_rate <= l.max_climb;
 }
 
 double MctsPlanner::occupied_until(const AgentNodeState* states, int lander, int runway) const {
@@ -462,6 +487,9 @@ bool MctsPlanner::try_reuse(const Situation& s) {
     r.heading = units::wrap_angle(a.pose.heading);
     r.airspeed = a.airspeed;
     r.vertical_rate = a.vertical_rate;
+    // New children of the root continue the observed approach (a reset one
+    // could not land before another min_established of final).
+    r.approach = approach_so_far(a);
   }
   evaluate_values(0);
   reprune_root();

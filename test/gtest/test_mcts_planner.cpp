@@ -275,6 +275,46 @@ TEST(MctsPlanner, LandingOnAnOccupiedRunwayIsARunwayConflict) {
   EXPECT_NE(t.node(chosen).reason, sorts::TerminalReason::kRunwayConflict);
 }
 
+// The same occupied runway with an ego that cannot land by the definition
+// (established over its one sample of history, 390 m out: short of 1/4 mile
+// at the threshold) but would cross it low and descending: that is a runway
+// conflict too (the flown track may still land, as the judge sees it), so
+// the search climbs away instead.
+TEST(MctsPlanner, DescendingLowOverAnOccupiedRunwayIsARunwayConflict) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 300;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  sorts::Situation s = single(on_final_08(1, 390.0, true, 1));
+  s.time = 100.0;
+  sorts::AgentInput rolling = fixtures::straight_agent(2, {200, 0, A().field_elevation}, 0.0, 30.0, 0, false);
+  rolling.landed_at = 95.0;
+  s.agents.push_back(rolling);
+  const sorts::Decision d = planner.plan(s);
+  const sorts::SearchTree& t = planner.tree();
+  int conflicts = 0;
+  for (int a = 0; a < L().size(); ++a) {
+    const int child = t.edges(0)[a].child;
+    if (child < 0) continue;
+    EXPECT_NE(t.node(child).reason, sorts::TerminalReason::kGoal) << "primitive " << a;
+    if (t.node(child).reason == sorts::TerminalReason::kRunwayConflict) {
+      ++conflicts;
+      EXPECT_LE(L().spec(a).vertical_rate, A().landing.max_climb) << "primitive " << a;
+    }
+  }
+  EXPECT_GT(conflicts, 0);
+  const int chosen = t.edges(0)[d.primitive].child;
+  ASSERT_GE(chosen, 0);
+  EXPECT_NE(t.node(chosen).reason, sorts::TerminalReason::kRunwayConflict);
+  // With the runway clear nothing is a conflict, and nothing lands either.
+  s.agents.pop_back();
+  planner.plan(s);
+  for (int a = 0; a < L().size(); ++a) {
+    const int child = planner.tree().edges(0)[a].child;
+    if (child >= 0) EXPECT_EQ(planner.tree().node(child).reason, sorts::TerminalReason::kNone) << "primitive " << a;
+  }
+}
+
 // A tree aircraft that lands first occupies the runway for the ego behind
 // it: on every path where it landed, an ego landing within the occupancy
 // time after it is a runway conflict, and one after it is a landing.
@@ -595,6 +635,31 @@ TEST(MctsPlanner, ReusesTheSubtreeWhenTheNextPictureMatches) {
   sorts::MctsPlanner fresh(c, L(), A(), m.value, m.reference, m.intent);
   fresh.plan(s);
   EXPECT_FALSE(fresh.plan(next).reused_tree);
+}
+
+TEST(MctsPlanner, AReusedRootKeepsTheApproachFlownSoFar) {
+  // Established on final 08 for 30 s: after one primitive flown the reused
+  // root must still know it (a reset approach could not land for 1/4 mile).
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 200;
+  c.reuse_tree = true;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  sorts::Situation s = single(on_final_08(1, 2200.0, true, 30));
+  const sorts::Decision first = planner.plan(s);
+  ASSERT_TRUE(planner.tree().states(0)[0].approach.established());
+  sorts::Situation next = s;
+  fixtures::fly(next.agents[0], first.primitive, 20.0, nullptr);
+  next.time = 20.0;
+  const sorts::Decision second = planner.plan(next);
+  ASSERT_TRUE(second.reused_tree);
+  const sorts::ApproachProgress& root = planner.tree().states(0)[0].approach;
+  sorts::MctsPlanner fresh(c, L(), A(), m.value, m.reference, m.intent);
+  fresh.plan(next);
+  const sorts::ApproachProgress& expected = fresh.tree().states(0)[0].approach;
+  ASSERT_TRUE(expected.established());
+  EXPECT_DOUBLE_EQ(root.established_since, expected.established_since);
+  EXPECT_DOUBLE_EQ(root.last_along, expected.last_along);
 }
 
 TEST(MctsPlanner, WhenEveryActionLosesSeparationItFliesTheLeastBadOne) {
