@@ -182,6 +182,8 @@ install(PROGRAMS
   scripts/event_logger
   scripts/episode_manager
   scripts/intent_service
+  scripts/teleop_keyboard
+  scripts/teleop_joystick
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Tests ------------------------------------------------------------------------
@@ -213,4 +215,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/self_play_scripted.test)
   add_rostest(test/rostest/intent_service.test)
   add_rostest(test/rostest/repeatable_episode.test)
+  add_rostest(test/rostest/teleop.test)
 endif()

@@ -16,6 +16,7 @@ PACKAGE = os.path.join(ROOT, "src", "sorts")
 FACE = {"sorts", "sorts._core", "sorts.paths", "sorts.msg", "sorts.srv"}
 ALLOWED = {
     "traffic": set(),
+    "teleop": set(),
     "maps": {"traffic"},
     "sim": {"maps", "traffic"},
     "intent": {"maps", "traffic"},

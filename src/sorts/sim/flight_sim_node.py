@@ -10,8 +10,8 @@ Publishes (sim time stamps)
   /tf                  map -> aircraft_<id>, with each picture
   /flight_sim/status   sorts/SimStatus, with each picture
 Subscribes
-  /aircraft_command    sorts/AircraftCommand (primitive or set-points)
-  /teleop/joy          sensor_msgs/Joy, set-points for aircraft with the human role
+  /aircraft_command    sorts/AircraftCommand (primitive or set-points; the
+                       teleop nodes send set-points for aircraft a person flies)
   /flight_sim/judged   std_msgs/Time: the judge (episode manager) is done with
                        the picture of that stamp (lockstep with ~wait_for_judge)
 Services
@@ -49,7 +49,6 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Joy
 from std_msgs.msg import Time
 from std_srvs.srv import Trigger, TriggerResponse
 
@@ -157,7 +156,6 @@ class FlightSimNode:
         self.events_pub = rospy.Publisher("/sorts/events", Event, queue_size=100)
         self.tf = tf2_ros.TransformBroadcaster() if self.publish_tf else None
         rospy.Subscriber("/aircraft_command", AircraftCommand, self.on_command, queue_size=100)
-        rospy.Subscriber("/teleop/joy", Joy, self.on_joy, queue_size=10)
         rospy.Subscriber("/flight_sim/judged", Time, self.on_judged, queue_size=1000)
         rospy.Service("/flight_sim/spawn", SpawnAircraft, self.on_spawn)
         rospy.Service("/flight_sim/remove", RemoveAircraft, self.on_remove)
@@ -351,16 +349,6 @@ class FlightSimNode:
         with self.lock:
             self.judged_stamp = msg.data
             self.answer_event.set()
-
-    def on_joy(self, msg):
-        """Axes: 0 bank (+-30 deg, left positive), 1 vertical rate (+-1000 ft/min),
-        3 airspeed (-1 .. 1 -> 60 .. 120 kt)."""
-        axes = list(msg.axes) + [0.0] * 4
-        with self.lock:
-            humans = [a.id for a in self.sim.aircraft.values() if a.role == simulator.HUMAN]
-            for ident in humans:
-                self.sim.command_setpoints(ident, (90.0 + 30.0 * axes[3]) * KT, math.radians(30.0) * axes[0],
-                                           1000.0 * FPM * axes[1])
 
     def event(self, kind, aircraft_id, text, t=None):
         msg = Event(kind=kind, aircraft_id=aircraft_id, text=text)
