@@ -184,6 +184,8 @@ install(PROGRAMS
   scripts/intent_service
   scripts/teleop_keyboard
   scripts/teleop_joystick
+  scripts/pilot_view
+  scripts/launch_message
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Tests ------------------------------------------------------------------------
@@ -216,4 +218,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/intent_service.test)
   add_rostest(test/rostest/repeatable_episode.test)
   add_rostest(test/rostest/teleop.test)
+  add_rostest(test/rostest/fly.test)
+  add_rostest(test/rostest/pilot_view_screenshot.test)
 endif()

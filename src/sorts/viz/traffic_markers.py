@@ -36,10 +36,11 @@ def _ring(radius, n=48):
 
 
 class TrafficMarkers:
-    def __init__(self, separation=500.0, trail_seconds=120.0, size=600.0):
+    def __init__(self, separation=500.0, trail_seconds=120.0, size=600.0, label_size=350.0):
         self.separation = separation
         self.trail_seconds = trail_seconds
         self.size = size
+        self.label_size = label_size
         self.trails = collections.defaultdict(collections.deque)
         self.shown = set()
 
@@ -77,7 +78,7 @@ class TrafficMarkers:
             label = self._marker(frame, traffic.header.stamp, "label", ac.id, Marker.TEXT_VIEW_FACING,
                                  ColorRGBA(1.0, 1.0, 1.0, 1.0))
             label.pose.position = Point(ac.position.x, ac.position.y + 0.5 * self.separation, ac.position.z + 100.0)
-            label.scale.z = 350.0
+            label.scale.z = self.label_size
             label.text = "%d %s %s" % (ac.id, ROLE_NAMES.get(ac.role, "?"),
                                        "landed, on the runway" if ac.on_runway else "%.0f ft" % (ac.position.z / 0.3048))
             out.markers.append(label)

@@ -1,0 +1,74 @@
+<!-- Fly an aircraft yourself (#15): you fly aircraft 0 (a human aircraft) in
+     the real-time simulator, seen from behind in rviz (rviz/pilot.rviz: HUD,
+     range rings, traffic labels, the pattern); a second pilot may fly
+     aircraft 1 to the same runway.
+       roslaunch sorts fly.launch input:=keyboard second_pilot:=sorts
+     Keyboard: the keys go to a terminal, so run the teleop node in one
+     (`rosrun sorts teleop_keyboard _aircraft_id:=0`), or give terminal:=
+     a prefix that opens one (e.g. terminal:="xterm -e"). Joystick: any node
+     publishing sensor_msgs/Joy on /joy (e.g. the `joy` package's joy_node). -->
+<launch>
+  <arg name="input" default="keyboard" doc="keyboard | joystick"/>
+  <arg name="second_pilot" default="none" doc="none | sorts | baseline (pilot_model: #15 part 2, not yet)"/>
+  <arg name="scenario" doc="scenario YAML: aircraft 0 role human; aircraft 1 autonomous when there is a second pilot"
+       default="$(eval find('sorts') + '/config/scenarios/fly/' + ('alone.yaml' if second_pilot == 'none' else 'with_second_pilot.yaml'))"/>
+  <arg name="runway" default="26" doc="the second pilot's runway"/>
+  <arg name="second_pilot_entry" default="W" doc="the second pilot's entry direction (its arrival reference path)"/>
+  <arg name="real_time_factor" default="1.0" doc="sim seconds per wall second"/>
+  <arg name="terminal" default="" doc="launch-prefix opening a terminal for the keyboard node (empty: run it yourself)"/>
+  <arg name="viz" default="true" doc="open rviz with the pilot's view"/>
+
+  <node if="$(eval input not in ('keyboard', 'joystick'))" pkg="sorts" type="launch_message" name="bad_input"
+        required="true" output="screen">
+    <param name="level" value="fatal"/>
+    <param name="text" value="fly.launch: input:=$(arg input) is not one of keyboard, joystick"/>
+  </node>
+  <node if="$(eval second_pilot not in ('none', 'sorts', 'baseline'))" pkg="sorts" type="launch_message"
+        name="bad_second_pilot" required="true" output="screen">
+    <param name="level" value="fatal"/>
+    <param name="text" value="fly.launch: second_pilot:=$(arg second_pilot) is not one of none, sorts, baseline (the reactive pilot model comes with #15 part 2)"/>
+  </node>
+
+  <include file="$(find sorts)/launch/flight_sim.launch">
+    <arg name="clock_mode" value="realtime"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="rate" value="5.0"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+  </include>
+
+  <group if="$(eval input == 'keyboard')">
+    <node if="$(eval terminal != '')" pkg="sorts" type="teleop_keyboard" name="teleop_keyboard"
+          launch-prefix="$(arg terminal)" output="screen">
+      <param name="aircraft_id" value="0"/>
+    </node>
+    <node if="$(eval terminal == '')" pkg="sorts" type="launch_message" name="keyboard_hint" output="screen">
+      <param name="text" value="fly.launch: fly aircraft 0 from a terminal: rosrun sorts teleop_keyboard _aircraft_id:=0"/>
+    </node>
+  </group>
+  <node if="$(eval input == 'joystick')" pkg="sorts" type="teleop_joystick" name="teleop_joystick" output="screen">
+    <param name="aircraft_id" value="0"/>
+    <remap from="~joy" to="/joy"/>
+  </node>
+
+  <group if="$(eval second_pilot in ('sorts', 'baseline'))">
+    <include file="$(find sorts)/launch/intent_service.launch">
+      <arg name="required" value="false"/>
+    </include>
+    <include file="$(find sorts)/launch/planner.launch">
+      <arg name="aircraft_id" value="1"/>
+      <arg name="planner" value="$(arg second_pilot)"/>
+      <arg name="runway" value="$(arg runway)"/>
+      <arg name="entry" value="$(arg second_pilot_entry)"/>
+    </include>
+  </group>
+
+  <node pkg="sorts" type="pilot_view" name="pilot_view">
+    <param name="aircraft_id" value="0"/>
+  </node>
+  <!-- Seen from behind, not from 32 km up: aircraft and labels at their own scale. -->
+  <include if="$(arg viz)" file="$(find sorts)/launch/view.launch">
+    <arg name="config" value="$(find sorts)/rviz/pilot.rviz"/>
+    <arg name="aircraft_size_m" value="60.0"/>
+    <arg name="label_size_m" value="60.0"/>
+  </include>
+</launch>
