@@ -57,6 +57,12 @@ add_custom_command(OUTPUT ${SORTS_LCM_OUTPUTS}
 add_custom_target(sorts_lcm_types ALL DEPENDS ${SORTS_LCM_OUTPUTS})
 install(DIRECTORY ${SORTS_LCM_PY_DIR}/sorts_lcm DESTINATION ${CATKIN_GLOBAL_PYTHON_DESTINATION})
 
+# Sourcing the workspace is all a user does: an environment hook puts the
+# project's venv (Debian's python3 plus torch) first on PATH, where the
+# Python nodes' `#!/usr/bin/env python3` looks (cmake/env-hooks).
+set(SORTS_VENV_BIN "${PROJECT_SOURCE_DIR}/.venv/bin")
+catkin_add_env_hooks(50.sorts_venv SHELLS sh DIRECTORY ${PROJECT_SOURCE_DIR}/cmake/env-hooks)
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES sorts_core
@@ -184,6 +190,7 @@ install(PROGRAMS
   scripts/intent_service
   scripts/teleop_keyboard
   scripts/teleop_joystick
+  scripts/teleop_gamepad
   scripts/pilot_view
   scripts/launch_message
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -6,7 +6,8 @@
      Keyboard: the keys go to a terminal, so run the teleop node in one
      (`rosrun sorts teleop_keyboard _aircraft_id:=0`), or give terminal:=
      a prefix that opens one (e.g. terminal:="xterm -e"). Joystick: any node
-     publishing sensor_msgs/Joy on /joy (e.g. the `joy` package's joy_node). -->
+     publishing sensor_msgs/Joy on /joy: teleop_gamepad (started here) or,
+     with gamepad:=false, e.g. the `joy` package's joy_node. -->
 <launch>
   <arg name="input" default="keyboard" doc="keyboard | joystick"/>
   <arg name="second_pilot" default="none" doc="none | sorts | baseline (pilot_model: #15 part 2, not yet)"/>
@@ -16,6 +17,8 @@
   <arg name="second_pilot_entry" default="W" doc="the second pilot's entry direction (its arrival reference path)"/>
   <arg name="real_time_factor" default="1.0" doc="sim seconds per wall second"/>
   <arg name="terminal" default="" doc="launch-prefix opening a terminal for the keyboard node (empty: run it yourself)"/>
+  <arg name="gamepad" default="true" doc="input:=joystick: read a gamepad with teleop_gamepad (false: another node publishes /joy)"/>
+  <arg name="gamepad_device" default="" doc="its evdev device (empty: the first with X and Y axes)"/>
   <arg name="viz" default="true" doc="open rviz with the pilot's view"/>
 
   <node if="$(eval input not in ('keyboard', 'joystick'))" pkg="sorts" type="launch_message" name="bad_input"
@@ -45,10 +48,15 @@
       <param name="text" value="fly.launch: fly aircraft 0 from a terminal: rosrun sorts teleop_keyboard _aircraft_id:=0"/>
     </node>
   </group>
-  <node if="$(eval input == 'joystick')" pkg="sorts" type="teleop_joystick" name="teleop_joystick" output="screen">
-    <param name="aircraft_id" value="0"/>
-    <remap from="~joy" to="/joy"/>
-  </node>
+  <group if="$(eval input == 'joystick')">
+    <node pkg="sorts" type="teleop_joystick" name="teleop_joystick" output="screen">
+      <param name="aircraft_id" value="0"/>
+      <remap from="~joy" to="/joy"/>
+    </node>
+    <node if="$(arg gamepad)" pkg="sorts" type="teleop_gamepad" name="teleop_gamepad" output="screen">
+      <param name="device" value="$(arg gamepad_device)"/>
+    </node>
+  </group>
 
   <group if="$(eval second_pilot in ('sorts', 'baseline'))">
     <include file="$(find sorts)/launch/intent_service.launch">

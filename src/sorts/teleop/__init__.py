@@ -2,7 +2,8 @@
 
 * ``setpoints``  the teleop configuration (config/teleop.yaml), the set-points
   a person holds, and how keys and joystick axes move them (pure functions)
-* ``nodes``      the `teleop_keyboard` and `teleop_joystick` ROS nodes
+* ``gamepad``    a gamepad or joystick read through evdev, as Joy axes and buttons
+* ``nodes``      the `teleop_keyboard`, `teleop_joystick` and `teleop_gamepad` ROS nodes
 
-Imports: the package face and the generated ROS interfaces only.
+Imports: the package face and the generated ROS interfaces only (and evdev).
 """

@@ -6,6 +6,9 @@ terminal, or by `rosrun` in one) and from the ~keys topic (std_msgs/String,
 each character one key press: for a remote panel, and for tests).
 teleop_joystick: sensor_msgs/Joy on ~joy (remapped to /joy by default, the
 `joy` package's topic).
+teleop_gamepad: reads a gamepad or joystick through evdev and publishes
+sensor_msgs/Joy on /joy (~device: an event device path; default the first
+with X and Y axes), for teleop_joystick.
 
 Both publish sorts/AircraftCommand (MODE_SETPOINTS) for ~aircraft_id on
 /aircraft_command at the config's rate_hz, and print the set-points when
@@ -131,3 +134,31 @@ def keyboard_main():
 
 def joystick_main():
     JoystickTeleop().spin()
+
+
+def gamepad_main():
+    """The teleop_gamepad node: evdev events -> sensor_msgs/Joy on /joy at each complete update."""
+    from sorts.teleop import gamepad
+
+    rospy.init_node("teleop_gamepad")
+    try:
+        device, state = gamepad.open_gamepad(rospy.get_param("~device", ""))
+    except (RuntimeError, ImportError) as e:
+        rospy.logfatal("teleop_gamepad: %s" % e)
+        raise SystemExit(2)
+    rospy.loginfo("teleop_gamepad: %s (%s): %d axes, %d buttons -> /joy" % (
+        device.path, device.name, len(state.axes), len(state.buttons)))
+    pub = rospy.Publisher("/joy", Joy, queue_size=10)
+    rospy.on_shutdown(device.close)
+    try:
+        for event in device.read_loop():
+            if rospy.is_shutdown():
+                break
+            if state.apply(event):
+                msg = Joy(axes=list(state.axes), buttons=list(state.buttons))
+                msg.header.stamp = rospy.Time.now()
+                msg.header.frame_id = device.path
+                pub.publish(msg)
+    except OSError as e:
+        rospy.logfatal("teleop_gamepad: %s stopped: %s (unplugged?)" % (device.path, e.strerror or e))
+        raise SystemExit(1)
