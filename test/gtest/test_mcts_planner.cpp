@@ -61,6 +61,33 @@ double horizontal_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return (a.head<2>() - b.head<2>()).norm();
 }
 
+// `ego` alone at t = 100 s with aircraft 2 rolling out on runway 08 since
+// 95 s: the runway (and 26) is occupied until 95 s + the occupancy time.
+sorts::Situation with_runway_occupied(const sorts::AgentInput& ego) {
+  sorts::Situation s = single(ego);
+  s.time = 100.0;
+  sorts::AgentInput rolling = fixtures::straight_agent(2, {200, 0, A().field_elevation}, 0.0, 30.0, 0, false);
+  rolling.landed_at = 95.0;
+  s.agents.push_back(rolling);
+  return s;
+}
+
+// The ego's first moves that end in a runway conflict; none may land, and
+// the decision is not one of them.
+std::vector<int> first_move_conflicts(const sorts::SearchTree& t, const sorts::Decision& d) {
+  std::vector<int> conflicts;
+  for (int a = 0; a < L().size(); ++a) {
+    const int child = t.edges(0)[a].child;
+    if (child < 0) continue;
+    EXPECT_NE(t.node(child).reason, sorts::TerminalReason::kGoal) << "primitive " << a;
+    if (t.node(child).reason == sorts::TerminalReason::kRunwayConflict) conflicts.push_back(a);
+  }
+  const int chosen = t.edges(0)[d.primitive].child;
+  EXPECT_GE(chosen, 0);
+  if (chosen >= 0) EXPECT_NE(t.node(chosen).reason, sorts::TerminalReason::kRunwayConflict);
+  return conflicts;
+}
+
 }  // namespace
 
 TEST(MctsPlanner, ALeafsFirstValueIsItsValueModelValue) {
@@ -248,31 +275,19 @@ TEST(MctsPlanner, LandingOnAnOccupiedRunwayIsARunwayConflict) {
   sorts::PlannerConfig c;
   c.max_iterations = 300;
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
-  sorts::Situation s = single(on_final_08(1, 600.0, true));
-  s.time = 100.0;
-  sorts::AgentInput rolling = fixtures::straight_agent(2, {200, 0, A().field_elevation}, 0.0, 30.0, 0, false);
-  rolling.landed_at = 95.0;
-  s.agents.push_back(rolling);
+  const sorts::Situation s = with_runway_occupied(on_final_08(1, 600.0, true));
   EXPECT_NEAR(sorts::runway_free_at(s, A(), 0), 95.0 + A().runway_use.occupancy, 1e-9);
   EXPECT_NEAR(sorts::runway_free_at(s, A(), 1), 95.0 + A().runway_use.occupancy, 1e-9);  // its reciprocal
   const sorts::Decision d = planner.plan(s);
   ASSERT_EQ(d.tree_agent_ids.size(), 1u);  // never a tree agent
   const sorts::SearchTree& t = planner.tree();
-  int conflicts = 0;
-  for (int a = 0; a < L().size(); ++a) {
+  const std::vector<int> conflicts = first_move_conflicts(t, d);
+  EXPECT_FALSE(conflicts.empty());
+  for (int a : conflicts) {
     const int child = t.edges(0)[a].child;
-    if (child < 0) continue;
-    EXPECT_NE(t.node(child).reason, sorts::TerminalReason::kGoal) << "primitive " << a;
-    if (t.node(child).reason == sorts::TerminalReason::kRunwayConflict) {
-      ++conflicts;
-      EXPECT_EQ(t.values(child)[0], static_cast<float>(c.collision_value));
-      EXPECT_LT(t.states(child)[0].landed_at, 95.0 + A().runway_use.occupancy);
-    }
+    EXPECT_EQ(t.values(child)[0], static_cast<float>(c.collision_value));
+    EXPECT_LT(t.states(child)[0].landed_at, 95.0 + A().runway_use.occupancy);
   }
-  EXPECT_GT(conflicts, 0);
-  const int chosen = t.edges(0)[d.primitive].child;
-  ASSERT_GE(chosen, 0);
-  EXPECT_NE(t.node(chosen).reason, sorts::TerminalReason::kRunwayConflict);
 }
 
 // The same occupied runway with an ego that cannot land by the definition
@@ -285,27 +300,11 @@ TEST(MctsPlanner, DescendingLowOverAnOccupiedRunwayIsARunwayConflict) {
   sorts::PlannerConfig c;
   c.max_iterations = 300;
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
-  sorts::Situation s = single(on_final_08(1, 390.0, true, 1));
-  s.time = 100.0;
-  sorts::AgentInput rolling = fixtures::straight_agent(2, {200, 0, A().field_elevation}, 0.0, 30.0, 0, false);
-  rolling.landed_at = 95.0;
-  s.agents.push_back(rolling);
+  sorts::Situation s = with_runway_occupied(on_final_08(1, 390.0, true, 1));
   const sorts::Decision d = planner.plan(s);
-  const sorts::SearchTree& t = planner.tree();
-  int conflicts = 0;
-  for (int a = 0; a < L().size(); ++a) {
-    const int child = t.edges(0)[a].child;
-    if (child < 0) continue;
-    EXPECT_NE(t.node(child).reason, sorts::TerminalReason::kGoal) << "primitive " << a;
-    if (t.node(child).reason == sorts::TerminalReason::kRunwayConflict) {
-      ++conflicts;
-      EXPECT_LE(L().spec(a).vertical_rate, A().landing.max_climb) << "primitive " << a;
-    }
-  }
-  EXPECT_GT(conflicts, 0);
-  const int chosen = t.edges(0)[d.primitive].child;
-  ASSERT_GE(chosen, 0);
-  EXPECT_NE(t.node(chosen).reason, sorts::TerminalReason::kRunwayConflict);
+  const std::vector<int> conflicts = first_move_conflicts(planner.tree(), d);
+  EXPECT_FALSE(conflicts.empty());
+  for (int a : conflicts) EXPECT_LE(L().spec(a).vertical_rate, A().landing.max_climb) << "primitive " << a;
   // With the runway clear nothing is a conflict, and nothing lands either.
   s.agents.pop_back();
   planner.plan(s);

@@ -4,7 +4,6 @@ person's aircraft (magenta, the human role) in the middle of the 3D view,
 seen from behind, the green HUD text above it, and green range rings around
 it (pixels of their colours where the follower camera puts them)."""
 import os
-import subprocess
 import unittest
 
 import numpy as np
@@ -15,14 +14,9 @@ from visualization_msgs.msg import MarkerArray
 from sorts.paths import share_dir
 from sorts.viz import screenshot
 
+from pixels import read_rgb, view_box
+
 OUT = os.path.join(os.environ.get("ROS_HOME", os.path.expanduser("~/.ros")), "sorts_pilot_view_test.png")
-
-
-def read_rgb(path):
-    size = subprocess.run(["identify", "-format", "%w %h", path], capture_output=True, text=True, check=True)
-    w, h = (int(v) for v in size.stdout.split())
-    raw = subprocess.run(["convert", path, "-depth", "8", "rgb:-"], capture_output=True, check=True).stdout
-    return np.frombuffer(raw, dtype=np.uint8).reshape(h, w, 3).astype(int)
 
 
 class PilotViewScreenshot(unittest.TestCase):
@@ -32,12 +26,10 @@ class PilotViewScreenshot(unittest.TestCase):
         rospy.wait_for_message("/traffic_markers", MarkerArray, timeout=30.0)
         screenshot.capture(OUT, config=os.path.join(share_dir(), "rviz", "pilot.rviz"), settle=6.0)
         img = read_rgb(OUT)
-        # The 3D view: the bounding box of rviz's background colour (20; 24; 32).
-        bg = np.all(img == (20, 24, 32), axis=2)
-        cols, rows = np.flatnonzero(bg.sum(axis=0) > 100), np.flatnonzero(bg.sum(axis=1) > 100)
-        self.assertTrue(len(cols) > 300 and len(rows) > 300, "no 3D view found in %s" % OUT)
-        x0, x1, y0, y1 = cols[0], cols[-1], rows[0], rows[-1]
-        view = np.zeros_like(bg)
+        box = view_box(img)  # pilot.rviz keeps sorts.rviz's background, 20; 24; 32
+        self.assertIsNotNone(box, "no 3D view found in %s" % OUT)
+        x0, x1, y0, y1 = box
+        view = np.zeros(img.shape[:2], dtype=bool)
         view[y0:y1 + 1, x0:x1 + 1] = True
         r, g, b = img[..., 0], img[..., 1], img[..., 2]
         width = x1 - x0

@@ -3,7 +3,6 @@
 and the aircraft marker, at the places the airport model and the traffic
 picture put them (pixels of their colours, not just a file)."""
 import os
-import subprocess
 import unittest
 
 import numpy as np
@@ -11,17 +10,12 @@ import rospy
 import rostest
 from visualization_msgs.msg import MarkerArray
 
-from sorts.viz import screenshot
 from sorts.msg import Traffic
+from sorts.viz import screenshot
+
+from pixels import read_rgb, view_box
 
 OUT = os.path.join(os.environ.get("ROS_HOME", os.path.expanduser("~/.ros")), "sorts_screenshot_test.png")
-
-
-def read_rgb(path):
-    size = subprocess.run(["identify", "-format", "%w %h", path], capture_output=True, text=True, check=True)
-    w, h = (int(v) for v in size.stdout.split())
-    raw = subprocess.run(["convert", path, "-depth", "8", "rgb:-"], capture_output=True, check=True).stdout
-    return np.frombuffer(raw, dtype=np.uint8).reshape(h, w, 3).astype(int)
 
 
 def blobs_x(mask):
@@ -41,11 +35,11 @@ class Screenshot(unittest.TestCase):
         img = read_rgb(OUT)
         # The 3D view: the bounding box of rviz's background colour (sorts.rviz: 20; 24; 32),
         # so the panels and their icons around it do not count.
-        bg = np.all(img == (20, 24, 32), axis=2)
-        cols, rows = np.flatnonzero(bg.sum(axis=0) > 100), np.flatnonzero(bg.sum(axis=1) > 100)
-        self.assertTrue(len(cols) > 300 and len(rows) > 300, "no 3D view found in %s" % OUT)
-        view = np.zeros_like(bg)
-        view[rows[0]:rows[-1] + 1, cols[0]:cols[-1] + 1] = True
+        box = view_box(img)
+        self.assertIsNotNone(box, "no 3D view found in %s" % OUT)
+        x0, x1, y0, y1 = box
+        view = np.zeros(img.shape[:2], dtype=bool)
+        view[y0:y1 + 1, x0:x1 + 1] = True
         r, g, b = img[..., 0], img[..., 1], img[..., 2]
 
         # Goal regions: translucent green boxes on short final of 08 (x = -650 m)

@@ -22,8 +22,10 @@ TRAFFIC_COLOR = ColorRGBA(1.0, 1.0, 1.0, 1.0)
 
 
 def compass_heading_deg(heading):
-    """Map heading (rad, counter-clockwise from +x = east) to a compass
-    heading in degrees, 1..360 (north 360, east 090), as pilots read it."""
+    """Map heading (rad, counter-clockwise from +x) to a compass heading in
+    degrees, 1..360, as pilots read it, taking the map frame's +x (along
+    runway 08) as 090 and +y as 360: the airport frame is aligned with the
+    runway, so this is the runway-relative heading, not true or magnetic."""
     deg = (90.0 - math.degrees(heading)) % 360.0
     deg = round(deg) % 360
     return 360 if deg == 0 else deg
