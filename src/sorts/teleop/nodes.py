@@ -10,10 +10,10 @@ teleop_gamepad: reads a gamepad or joystick through evdev and publishes
 sensor_msgs/Joy on /joy (~device: an event device path; default the first
 with X and Y axes), for teleop_joystick.
 
-Both publish sorts/AircraftCommand (MODE_SETPOINTS) for ~aircraft_id on
-/aircraft_command at the config's rate_hz, and print the set-points when
-they change. Params: ~aircraft_id (required), ~config (default
-config/teleop.yaml)."""
+teleop_keyboard and teleop_joystick publish sorts/AircraftCommand
+(MODE_SETPOINTS) for ~aircraft_id on /aircraft_command at the config's
+rate_hz, and print the set-points when they change. Params: ~aircraft_id
+(required), ~config (default config/teleop.yaml)."""
 
 import select
 import sys
@@ -43,7 +43,11 @@ class _Teleop:
         if not rospy.has_param("~aircraft_id"):
             rospy.logfatal("%s: set ~aircraft_id (the aircraft to fly)" % name)
             raise SystemExit(2)
-        self.aircraft_id = int(rospy.get_param("~aircraft_id"))
+        ident = rospy.get_param("~aircraft_id")
+        if isinstance(ident, bool) or not isinstance(ident, int) or ident < 0:
+            rospy.logfatal("%s: ~aircraft_id must be an aircraft id (an integer >= 0), not %r" % (name, ident))
+            raise SystemExit(2)
+        self.aircraft_id = ident
         path = rospy.get_param("~config", "") or paths.config_path("teleop.yaml")
         try:
             self.config = setpoints.load_config(path)
@@ -55,10 +59,6 @@ class _Teleop:
         self.sp = self.config.start
         self.shown = None
         self.pub = rospy.Publisher("/aircraft_command", AircraftCommand, queue_size=10)
-
-    def set(self, sp):
-        with self.lock:
-            self.sp = sp
 
     def command(self):
         with self.lock:
