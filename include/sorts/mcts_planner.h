@@ -169,9 +169,11 @@ class MctsPlanner {
   void reprune_root();
   int create_child(int parent, int action);
   void evaluate_values(int node);
-  // Does the move from along-track distance along_before to p (descending at
-  // vertical_rate) cross runway's gate low over its strip (a would-be landing)?
-  bool low_over_threshold(int runway, double along_before, const Eigen::Vector3d& p, double vertical_rate) const;
+  // Does a move's sample p, at along-track distance `along` (the previous
+  // sample's: along_before), descending at vertical_rate, cross runway's
+  // gate low over its strip (a would-be landing)?
+  bool low_over_threshold(int runway, double along_before, double along, const Eigen::Vector3d& p,
+                          double vertical_rate) const;
   // An agent's approach so far, replayed from its recent track.
   ApproachProgress approach_so_far(const AgentInput& agent) const;
   // Edges, pruning, p_r; queues the node for p_theta. False when every successor is pruned.

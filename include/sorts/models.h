@@ -114,6 +114,8 @@ class PathReferenceModel : public ReferenceModel {
   const ReferencePath* guiding_path(const AgentKey& agent, const Eigen::Vector3d& position) const;
 
  private:
+  // path_for, and (when on_it is given) where `position` projects onto that path.
+  int path_and_projection(const AgentKey& agent, const Eigen::Vector3d& position, PathProjection* on_it) const;
   const ReferencePathSet& paths_;
   std::vector<ReferencePath> circuits_;  // per runway index; empty without an airport
   double circuit_zone_ = 0.0;

@@ -311,29 +311,21 @@ int MctsPlanner::create_child(int parent, int action) {
                                                                library_.body_z()(action, k));
     const double heading = start.heading + spec.yaw_rate * library_.sample_time(k);
     const double along_before = a.approach.last_along;
-    if (advance_approach(airport_, runway, a.approach, p, heading, spec.vertical_rate)) {
-      a.position = p;
-      a.heading = units::wrap_angle(heading);
-      a.landed_at = root_time_ + library_.duration() * a.steps + library_.sample_time(k);
-      a.status = a.landed_at < occupied_until(st, m, runway) ? AgentStatus::kRunwayConflict
-                                                             : AgentStatus::kReachedGoal;
-      break;
-    }
+    const bool lands = advance_approach(airport_, runway, a.approach, p, heading, spec.vertical_rate);
     // Crossing the threshold low over the strip, descending, while it is
     // occupied is a runway conflict too, established or not: the primitives
     // only approximate the flown track (one the tree sees drift out of the
     // final may still land, as the judge sees it), and a pilot goes around
     // (climbs) rather than descend over an occupied runway.
-    if (low_over_threshold(runway, along_before, p, spec.vertical_rate)) {
-      const double at = root_time_ + library_.duration() * a.steps + library_.sample_time(k);
-      if (at < occupied_until(st, m, runway)) {
-        a.position = p;
-        a.heading = units::wrap_angle(heading);
-        a.landed_at = at;
-        a.status = AgentStatus::kRunwayConflict;
-        break;
-      }
-    }
+    if (!lands && !low_over_threshold(runway, along_before, a.approach.last_along, p, spec.vertical_rate)) continue;
+    const double at = root_time_ + library_.duration() * a.steps + library_.sample_time(k);
+    const bool occupied = at < occupied_until(st, m, runway);
+    if (!lands && !occupied) continue;  // a low pass over a free runway flies on
+    a.position = p;
+    a.heading = units::wrap_angle(heading);
+    a.landed_at = at;
+    a.status = occupied ? AgentStatus::kRunwayConflict : AgentStatus::kReachedGoal;
+    break;
   }
   if (a.status == AgentStatus::kFlying) {
     const Pose end = library_.end_pose(action, start);
@@ -359,13 +351,15 @@ int MctsPlanner::create_child(int parent, int action) {
   return c;
 }
 
-bool MctsPlanner::low_over_threshold(int runway, double along_before, const Eigen::Vector3d& p,
+bool MctsPlanner::low_over_threshold(int runway, double along_before, double along, const Eigen::Vector3d& p,
                                      double vertical_rate) const {
   const LandingCriteria& l = airport_.landing;
-  if (!(along_before > l.gate_along)) return false;  // also NaN: no previous sample
+  // The along-track distances come from the approach's own update, so the
+  // final's frame is computed again only at the one sample that crosses.
+  if (!(along_before > l.gate_along && along <= l.gate_along)) return false;  // also NaN: no previous sample
   const FinalCoordinates c = final_coordinates(airport_, runway, p, 0.0);
-  return c.along <= l.gate_along && std::abs(c.cross) <= airport_.runway_use.strip_half_width &&
-         c.height <= l.above_glide_path && vertical_rate <= l.max_climb;
+  return std::abs(c.cross) <= airport_.runway_use.strip_half_width && c.height <= l.above_glide_path &&
+         vertical_rate <= l.max_climb;
 }
 
 double MctsPlanner::occupied_until(const AgentNodeState* states, int lander, int runway) const {

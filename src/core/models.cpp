@@ -58,32 +58,43 @@ void PathReferenceModel::set_agent_path(int agent_id, int path_index) {
 }
 
 int PathReferenceModel::path_for(const AgentKey& agent, const Eigen::Vector3d& position) const {
+  return path_and_projection(agent, position, nullptr);
+}
+
+int PathReferenceModel::path_and_projection(const AgentKey& agent, const Eigen::Vector3d& position,
+                                            PathProjection* on_it) const {
   const auto it = by_agent_.find(agent.id);
-  if (it != by_agent_.end()) return it->second;
+  if (it != by_agent_.end()) {
+    if (on_it) *on_it = closest_point(paths_.path(it->second), position);
+    return it->second;
+  }
   // Nearest arrival path of the goal runway: a handful of paths, each
   // closest_point prunes by bounding spheres, so this costs far less than
   // scoring the 252 primitives below.
   int best = -1;
-  double best_d = std::numeric_limits<double>::infinity();
+  PathProjection best_p;
+  best_p.distance = std::numeric_limits<double>::infinity();
   for (int i = 0; i < paths_.size(); ++i) {
     const ReferencePath& p = paths_.path(i);
     if (p.kind != PathKind::kArrival || p.runway != agent.goal_runway) continue;
-    const double d = closest_point(p, position).distance;
-    if (d < best_d) {
-      best_d = d;
+    const PathProjection q = closest_point(p, position);
+    if (q.distance < best_p.distance) {
+      best_p = q;
       best = i;
     }
   }
+  if (on_it) *on_it = best_p;
   return best;
 }
 
 const ReferencePath* PathReferenceModel::guiding_path(const AgentKey& agent, const Eigen::Vector3d& position) const {
-  const int path = path_for(agent, position);
+  PathProjection at;  // where the agent projects onto its arrival path, found with the path itself
+  const int path = path_and_projection(agent, position, circuit_zone_ > 0.0 ? &at : nullptr);
   if (path < 0) return nullptr;
   const ReferencePath& arrival = paths_.path(path);
   const bool circuit = circuit_zone_ > 0.0 && arrival.kind == PathKind::kArrival && arrival.runway >= 0 &&
                        arrival.runway < static_cast<int>(circuits_.size()) &&
-                       arrival.length() - closest_point(arrival, position).arc_length < circuit_zone_;
+                       arrival.length() - at.arc_length < circuit_zone_;
   return circuit ? &circuits_[static_cast<size_t>(arrival.runway)] : &arrival;
 }
 

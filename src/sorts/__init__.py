@@ -5,8 +5,8 @@ One subpackage per part of the system; imports point down this list only:
 * ``sorts.commands``    the `sorts` command line (``sorts.cli`` is its parser)
 * ``sorts.experiments`` self-play episodes, their judge, the sweep and its report
 * ``sorts.viz``         rviz markers, plots, screenshots, the event log and its replay
-* ``sorts.sim``, ``sorts.intent``  the flight simulator; the learned intent model (p_theta)
 * ``sorts.teleop``      flying an aircraft yourself: keyboard and joystick to set-points
+* ``sorts.sim``, ``sorts.intent``  the flight simulator; the learned intent model (p_theta)
 * ``sorts.maps``        the guidance artefacts: airport, primitives, reference paths, cost map
 * ``sorts.traffic``     TrajAir data, pilot models, the traffic generator
 * the package face: ``sorts._core`` (the compiled C++ core) and ``sorts.paths``

@@ -16,7 +16,7 @@ PACKAGE = os.path.join(ROOT, "src", "sorts")
 FACE = {"sorts", "sorts._core", "sorts.paths", "sorts.msg", "sorts.srv"}
 ALLOWED = {
     "traffic": set(),
-    "teleop": set(),
+    "teleop": {"sim"},
     "maps": {"traffic"},
     "sim": {"maps", "traffic"},
     "intent": {"maps", "traffic"},

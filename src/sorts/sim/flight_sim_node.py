@@ -58,10 +58,8 @@ from sorts.sim import simulator
 from sorts.traffic import trajair
 from sorts.sim.flight_dynamics import KT, Wind
 from sorts.msg import AircraftCommand, AircraftState, Event, SimStatus, Traffic
-from sorts.srv import (LandAircraft, LandAircraftResponse, RemoveAircraft, RemoveAircraftResponse, ResetSimulation, ResetSimulationResponse,
-                       SpawnAircraft, SpawnAircraftResponse)
-
-FPM = 0.3048 / 60.0
+from sorts.srv import (LandAircraft, LandAircraftResponse, RemoveAircraft, RemoveAircraftResponse, ResetSimulation,
+                       ResetSimulationResponse, SpawnAircraft, SpawnAircraftResponse)
 
 
 def quaternion_from_euler(roll, pitch, yaw):

@@ -5,5 +5,6 @@
 * ``gamepad``    a gamepad or joystick read through evdev, as Joy axes and buttons
 * ``nodes``      the `teleop_keyboard`, `teleop_joystick` and `teleop_gamepad` ROS nodes
 
-Imports: the package face and the generated ROS interfaces only (and evdev).
+Imports: ``sorts.sim`` (its units), the package face and the generated ROS
+interfaces (and evdev).
 """

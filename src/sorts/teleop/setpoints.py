@@ -11,8 +11,7 @@ import math
 
 import yaml
 
-KT = 0.514444       # m/s per knot
-FPM = 0.00508       # m/s per ft/min
+from sorts.sim.flight_dynamics import FPM, KT
 ACTIONS = ("bank_left", "bank_right", "climb", "descend", "faster", "slower", "wings_level", "level_off", "quit")
 AXES = ("bank", "vertical_rate", "airspeed")
 

@@ -12,10 +12,10 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-KT = 0.514444
-FT = 0.3048
-FPM = 0.00508
-NM = 1852.0
+from sorts.sim.flight_dynamics import FPM, KT
+
+FT = 0.3048   # [m]
+NM = 1852.0   # [m]
 HUD_COLOR = ColorRGBA(0.3, 1.0, 0.3, 1.0)      # the green of head-up displays
 RING_COLOR = ColorRGBA(0.3, 1.0, 0.3, 0.5)
 TRAFFIC_COLOR = ColorRGBA(1.0, 1.0, 1.0, 1.0)
@@ -114,14 +114,16 @@ def main():
     from sorts.msg import Traffic
 
     rospy.init_node("pilot_view")
-    if not rospy.has_param("~aircraft_id"):
-        rospy.logfatal("pilot_view: set ~aircraft_id (the aircraft whose pilot's view to draw)")
+    ident = rospy.get_param("~aircraft_id", None)
+    if isinstance(ident, bool) or not isinstance(ident, int) or ident < 0:
+        rospy.logfatal("pilot_view: set ~aircraft_id to the aircraft whose pilot's view to draw (an integer >= 0), "
+                       "not %r" % (ident,))
         raise SystemExit(2)
     field = rospy.get_param("/airport/field_elevation_m", None)
     if field is None:
         rospy.logfatal("pilot_view: no /airport/field_elevation_m (start airport.launch or flight_sim.launch)")
         raise SystemExit(2)
-    view = PilotView(rospy.get_param("~aircraft_id"), field, rospy.get_param("~range_rings_nm", [1.0, 2.0, 5.0]))
+    view = PilotView(ident, field, rospy.get_param("~range_rings_nm", [1.0, 2.0, 5.0]))
     pub = rospy.Publisher("/pilot_view_markers", MarkerArray, queue_size=10, latch=True)
     rospy.Subscriber("/traffic", Traffic, lambda msg: pub.publish(view.update(msg)), queue_size=10)
     rospy.spin()
