@@ -192,6 +192,7 @@ install(PROGRAMS
   scripts/teleop_joystick
   scripts/teleop_gamepad
   scripts/pilot_view
+  scripts/pilot_model
   scripts/launch_message
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

@@ -13,6 +13,7 @@
   <arg name="seed" default="0"/>
   <arg name="wait_for_subscribers" default="0" doc="start once /traffic has this many subscribers"/>
   <arg name="wait_for_judge" default="false" doc="lockstep: each picture also waits for /flight_sim/judged (the episode manager)"/>
+  <arg name="paced_humans" default="false" doc="lockstep: human aircraft answer every picture (the pilot model flies them)"/>
   <arg name="max_sim_time" default="0.0" doc="stop after this many sim seconds (0: run until shut down)"/>
   <arg name="use_sim_time" default="true" doc="other nodes follow /clock"/>
 
@@ -31,6 +32,7 @@
     <param name="max_sim_time" value="$(arg max_sim_time)"/>
     <param name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
     <param name="wait_for_judge" value="$(arg wait_for_judge)"/>
+    <param name="paced_humans" value="$(arg paced_humans)"/>
     <rosparam command="load" file="$(arg scenario)" subst_value="true"/>
   </node>
 </launch>

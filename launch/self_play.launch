@@ -1,10 +1,13 @@
 <!-- Self-play: every aircraft flown by the planner under test (one planner
      instance per aircraft), in the lockstep flight simulator, episodes run and
      judged by the episode manager, results written into `out`. Ends when the
-     episodes are done.
+     episodes are done. With humans:=K, K reactive pilot-model aircraft (sorts.pilot) fly with them
+     and the episode manager reports how much they were disturbed (humans.csv).
        roslaunch sorts self_play.launch agents:=3 planner:=sorts episodes:=100 seed:=1 out:=DIR -->
 <launch>
   <arg name="agents" default="2" doc="autonomous aircraft per episode (1-8)"/>
+  <arg name="humans" default="0" doc="reactive pilot-model aircraft flying with them (ids agents .. agents + humans - 1)"/>
+  <arg name="human_profile" default="average" doc="their pilot profile (config/pilot_profiles.yaml)"/>
   <arg name="planner" default="sorts" doc="sorts | baseline"/>
   <arg name="episodes" default="10"/>
   <arg name="first_episode" default="0" doc="run episodes [first_episode, first_episode + episodes)"/>
@@ -29,7 +32,14 @@
     <arg name="clock_mode" value="lockstep"/>
     <arg name="decision_deadline" value="$(arg decision_deadline)"/>
     <arg name="wait_for_judge" value="true"/>
+    <arg name="paced_humans" value="true"/>
   </include>
+
+  <!-- Flies every human aircraft: the random ones of humans:=K and those of a scenario YAML. -->
+  <node pkg="sorts" type="pilot_model" name="pilot_model" output="screen" required="true">
+    <param name="profile" value="$(arg human_profile)"/>
+    <param name="runway" value="$(arg runway)"/>
+  </node>
 
   <!-- Not required: should the service die, planners go on with uniform p_theta and count fallbacks. -->
   <include if="$(arg intent)" file="$(find sorts)/launch/intent_service.launch">
@@ -103,6 +113,9 @@
 
   <node pkg="sorts" type="episode_manager" name="episode_manager" output="screen" required="$(arg required)">
     <param name="agents" value="$(arg agents)"/>
+    <param name="humans" value="$(arg humans)"/>
+    <param name="human_profile" value="$(arg human_profile)"/>
+    <param name="wait_for_planners" value="$(eval agents + 1)"/>
     <param name="planner" value="$(arg planner)"/>
     <param name="episodes" value="$(arg episodes)"/>
     <param name="first_episode" value="$(arg first_episode)"/>

@@ -17,12 +17,13 @@ FACE = {"sorts", "sorts._core", "sorts.paths", "sorts.msg", "sorts.srv"}
 ALLOWED = {
     "traffic": set(),
     "teleop": {"sim"},
+    "pilot": {"traffic", "maps"},
     "maps": {"traffic"},
     "sim": {"maps", "traffic"},
     "intent": {"maps", "traffic"},
     "viz": {"sim", "maps", "traffic"},
-    "experiments": {"viz", "sim", "intent", "maps", "traffic"},
-    "commands": {"experiments", "viz", "sim", "intent", "maps", "traffic"},
+    "experiments": {"viz", "sim", "intent", "maps", "traffic", "pilot"},
+    "commands": {"experiments", "viz", "sim", "intent", "maps", "traffic", "pilot"},
 }
 FACE_MODULES = {"__init__.py", "cli.py", "paths.py"}
 

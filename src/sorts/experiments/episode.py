@@ -13,9 +13,11 @@ picture, so a loss of separation at the moment of landing counts),
 off-track when it leaves the boundary, or by timeout. An aircraft that has
 failed leaves the episode; one that landed rolls out on the runway (the
 simulator flags it ``on_runway``) and stays traffic until it turns off: it
-occupies the runway and counts for everybody's separation. Scripted and
-human aircraft are traffic: they are not judged, but they can cause a loss
-of separation.
+occupies the runway and counts for everybody's separation. Human aircraft
+(a person, or the reactive pilot model) are judged by the same rules, so
+that they too land, roll out and keep the runway occupied; their rows are
+apart (``human_rows``). Scripted aircraft are traffic: they are not judged,
+but they can cause a loss of separation.
 """
 
 import dataclasses
@@ -56,6 +58,13 @@ class Scenario:
     def autonomous(self):
         return [a for a in self.aircraft if a.role == AUTONOMOUS]
 
+    def humans(self):
+        return [a for a in self.aircraft if a.role == HUMAN]
+
+    def judged(self):
+        """The aircraft whose outcome is judged: autonomous and human ones."""
+        return [a for a in self.aircraft if a.role in (AUTONOMOUS, HUMAN)]
+
 
 def episode_seed(seed, episode):
     """A seed per episode that depends only on (seed, episode index), so a
@@ -71,27 +80,35 @@ def sector_name(airport, bearing):
 
 
 def random_scenario(airport, agents, seed, runway="26", compass=False, min_separation_deg=30.0,
-                    entry_altitude_agl=None, airspeed=80 * KT, name=None):
+                    entry_altitude_agl=None, airspeed=80 * KT, name=None, humans=0):
     """M autonomous aircraft on the spawn ring at distinct random bearings
     (or distinct compass directions), at pattern-entry altitude, heading for
     the airport, all landing on `runway` via the reference path of their entry
-    direction."""
+    direction; then `humans` human aircraft (ids M .. M + K - 1, flown by
+    the reactive pilot model in self-play) drawn the same way after them, so
+    the autonomous aircraft of a seed are the same with and without them."""
     if airport.runway_index(runway) < 0:
         raise ValueError("unknown runway %r (airport has %s)" % (runway, [r.name for r in airport.runways]))
     if agents < 1:
         raise ValueError("need at least one aircraft")
+    if humans < 0:
+        raise ValueError("humans must be >= 0, got %d" % humans)
     rng = np.random.default_rng(seed)
+    total = agents + humans
     if compass:
-        if agents > len(airport.entry_directions):
-            raise ValueError("only %d compass directions for %d aircraft" % (len(airport.entry_directions), agents))
-        picks = rng.choice(len(airport.entry_directions), size=agents, replace=False)
+        if total > len(airport.entry_directions):
+            raise ValueError("only %d compass directions for %d aircraft" % (len(airport.entry_directions), total))
+        picks = list(rng.choice(len(airport.entry_directions), size=agents, replace=False))
+        if humans:
+            rest = [i for i in range(len(airport.entry_directions)) if i not in picks]
+            picks += list(rng.choice(rest, size=humans, replace=False))
         bearings = [airport.entry_directions[i].bearing for i in picks]
     else:
         gap = math.radians(min_separation_deg)
-        if agents * gap > 2 * math.pi:
-            raise ValueError("%d aircraft cannot be %g deg apart on the ring" % (agents, min_separation_deg))
+        if total * gap > 2 * math.pi:
+            raise ValueError("%d aircraft cannot be %g deg apart on the ring" % (total, min_separation_deg))
         bearings = []
-        while len(bearings) < agents:
+        while len(bearings) < total:
             b = float(rng.uniform(-math.pi, math.pi))
             if all(abs(math.remainder(b - o, 2 * math.pi)) >= gap for o in bearings):
                 bearings.append(b)
@@ -100,8 +117,8 @@ def random_scenario(airport, agents, seed, runway="26", compass=False, min_separ
     for i, b in enumerate(bearings):
         p = airport.spawn_point(b)
         inbound = math.atan2(airport.reference_point[1] - p[1], airport.reference_point[0] - p[0])
-        aircraft.append(AircraftSpec(i, AUTONOMOUS, (float(p[0]), float(p[1]), z), inbound, airspeed, runway,
-                                     sector_name(airport, b)))
+        aircraft.append(AircraftSpec(i, AUTONOMOUS if i < agents else HUMAN, (float(p[0]), float(p[1]), z), inbound,
+                                     airspeed, runway, sector_name(airport, b)))
     return Scenario(name or "random_%d" % seed, aircraft)
 
 
@@ -140,7 +157,7 @@ def load_scenario(path):
             raise ValueError("%s: missing or unknown %s" % (where, e)) from None
         except (TypeError, ValueError) as e:
             raise ValueError("%s: %s" % (where, e)) from None
-        if role == AUTONOMOUS and len(out[-1].position) != 3:
+        if role in (AUTONOMOUS, HUMAN) and len(out[-1].position) != 3:
             raise ValueError("%s: position must be [x, y, z]" % where)
     ids = [a.id for a in out]
     if len(set(ids)) != len(ids):
@@ -167,7 +184,7 @@ class EpisodeJudge:
         self.separation = separation
         self.max_time = max_time
         self.specs = {a.id: a for a in scenario.aircraft}
-        self.runway = {a.id: airport.runway_index(a.runway) for a in scenario.autonomous()}
+        self.runway = {a.id: airport.runway_index(a.runway) for a in scenario.judged()}
         for ident, r in self.runway.items():
             if r < 0:
                 raise ValueError("aircraft %d: unknown runway %r" % (ident, self.specs[ident].runway))
@@ -278,7 +295,7 @@ class EpisodeJudge:
         sep = metrics.separation_figures({i: (v[:, 0], v[:, 1:4]) for i, v in whole.items() if len(v)},
                                          self.separation)
         out = []
-        for ident in sorted(self.runway):
+        for ident in sorted(a.id for a in self.scenario.autonomous()):
             outcome, t_end, detail = self.outcome.get(ident, ("timeout", None, "episode stopped"))
             row = {"aircraft": ident, "runway": self.specs[ident].runway, "entry": self.specs[ident].entry,
                    "outcome": outcome, "detail": detail,
@@ -295,4 +312,23 @@ class EpisodeJudge:
             row["decision_ms_p95"] = float(np.percentile(lat, 95)) if lat else None
             row["intent_fallbacks"] = (fallbacks or {}).get(ident)
             out.append(row)
+        return out
+
+    def human_rows(self):
+        """One row per human aircraft: outcome, detail, time to it [s], the
+        horizontal distance it flew to it [m] and its closest approach [m]."""
+        whole = {i: np.array(self.tracks.get(i, []) + self.rollouts.get(i, []))
+                 for i in set(self.tracks) | set(self.rollouts)}
+        sep = metrics.separation_figures({i: (v[:, 0], v[:, 1:4]) for i, v in whole.items() if len(v)},
+                                         self.separation)
+        out = []
+        for spec in self.scenario.humans():
+            outcome, t_end, detail = self.outcome.get(spec.id, ("timeout", None, "episode stopped"))
+            track = np.array(self.tracks.get(spec.id, []))
+            distance = float(np.sum(np.hypot(*np.diff(track[:, 1:3], axis=0).T))) if len(track) > 1 else 0.0
+            out.append({"aircraft": spec.id, "runway": spec.runway, "entry": spec.entry, "outcome": outcome,
+                        "detail": detail,
+                        "time_s": round(t_end - self.start_time, 3) if t_end is not None and self.start_time is not None
+                        else None,
+                        "distance_m": round(distance, 1), "closest_approach_m": sep.get(spec.id, {}).get("closest_approach_m")})
         return out

@@ -12,8 +12,13 @@ removes aircraft that failed and confirms the
 picture on /flight_sim/judged (in lockstep with ~wait_for_judge the simulator
 waits for that, so removals take effect at a defined picture), freezes the
 simulator again once all are decided, and writes the episode's rows,
-tracks (CSV), LCM log and PNG, and updates metrics.json. A progress line per
-episode goes to the console. Re-running with the same arguments and out
+tracks (CSV), LCM log and PNG, and updates metrics.json. With ~humans K
+(self_play humans:=K) each episode also has K human aircraft flown by the
+pilot_model node (their runway, profile and seed set under
+~pilot_namespace/aircraft_<id> before the release); after the episode each
+is flown again alone (sorts.experiments.disturbance) and its row, with the
+delay, extra distance and go-arounds the others caused, goes to humans.csv.
+A progress line per episode goes to the console. Re-running with the same arguments and out
 folder continues where a run stopped.
 """
 
@@ -34,6 +39,7 @@ from sorts.viz import event_log
 from sorts.maps import reference_paths
 from sorts.msg import AircraftCommand, Event, PlannerDecision, Traffic
 from sorts.paths import config_path
+from sorts.pilot import profiles
 from sorts.srv import LandAircraft, RemoveAircraft, ResetSimulation, SpawnAircraft
 
 
@@ -41,6 +47,14 @@ class EpisodeManager:
     def __init__(self):
         p = rospy.get_param
         self.agents = int(p("~agents", 2))
+        self.humans = int(p("~humans", 0))
+        self.human_profile = str(p("~human_profile", profiles.DEFAULT_PROFILE))
+        self.pilot_ns = str(p("~pilot_namespace", "/pilot_model"))
+        if not 0 <= self.humans <= 8:
+            raise ValueError("~humans must be 0-8, not %d" % self.humans)
+        self.profiles = profiles.load(str(p("~profiles_file", "") or profiles.default_path()))
+        if self.human_profile not in self.profiles:
+            raise ValueError("unknown ~human_profile %r (known: %s)" % (self.human_profile, sorted(self.profiles)))
         self.planner = str(p("~planner", "sorts"))
         self.episodes = int(p("~episodes", 10))
         self.first_episode = int(p("~first_episode", 0))  # a shard runs [first, first + episodes)
@@ -69,14 +83,18 @@ class EpisodeManager:
                   "first_episode": self.first_episode, "seed": self.seed,
                   "scenario": self.scenario_file, "runway": self.runway, "compass": self.compass,
                   "separation_m": self.separation, "max_episode_s": self.max_episode,
-                  "budget": self.budget, "separation_margin_m": self.separation_margin}
+                  "budget": self.budget, "separation_margin_m": self.separation_margin,
+                  "humans": self.humans, "human_profile": self.human_profile}
         self.store = results.ResultStore(self.out, config)
 
         self.pictures = queue.Queue()
         self.latencies = collections.defaultdict(list)
         self.fallbacks = {}
         self.log = None
+        self.go_arounds = collections.Counter()      # human aircraft id -> go-arounds this episode
+        self.library = None                          # primitive library, for the alone flights
         rospy.Subscriber("/traffic", Traffic, self.pictures.put, queue_size=1000)
+        rospy.Subscriber("/sorts/events", Event, self.on_event, queue_size=1000)
         rospy.Subscriber("/planner_decision", PlannerDecision, self.on_decision, queue_size=100)
         rospy.Subscriber("/aircraft_command", AircraftCommand, self.on_command, queue_size=100)
         self.events = rospy.Publisher("/sorts/events", Event, queue_size=100)
@@ -120,6 +138,10 @@ class EpisodeManager:
         if self.log is not None:
             self.log.write("PLANNER_DECISION", event_log.decision_to_lcm(msg))
 
+    def on_event(self, msg):
+        if msg.kind == "go_around":
+            self.go_arounds[msg.aircraft_id] += 1
+
     def on_command(self, msg):
         if self.log is not None:
             stamp = msg.header.stamp if msg.header.stamp.to_sec() > 0 else msg.decision_stamp
@@ -137,7 +159,7 @@ class EpisodeManager:
         if self.scenario_file:
             return episode.load_scenario(self.scenario_file)
         return episode.random_scenario(self.airport, self.agents, episode.episode_seed(self.seed, index),
-                                       runway=self.runway, compass=self.compass)
+                                       runway=self.runway, compass=self.compass, humans=self.humans)
 
     def reference(self, spec):
         path = reference_paths.lookup(self.paths, self.airport, "arrival", spec.runway, spec.entry)
@@ -149,6 +171,10 @@ class EpisodeManager:
             ns = self.planner_ns % spec.id
             rospy.set_param(ns + "/runway", spec.runway)
             rospy.set_param(ns + "/entry", spec.entry)
+        for spec in sc.humans():
+            rospy.set_param("%s/aircraft_%d" % (self.pilot_ns, spec.id), {
+                "runway": spec.runway, "profile": self.human_profile, "seed": episode.episode_seed(self.seed, index)})
+        self.go_arounds.clear()
         self.latencies.clear()
         self.fallbacks.clear()
         reply = self.reset(wind=list(sc.wind), gust_std=0.0, seed=episode.episode_seed(self.seed, index), hold=True)
@@ -218,7 +244,32 @@ class EpisodeManager:
         results.write_tracks_csv(self.store.episode_path(index, "_tracks.csv"), index, judge.tracks,
                                  {a.id: a.role for a in sc.aircraft})
         self.plot(index, sc, judge)
-        return rows, last_t, time.monotonic() - wall_start
+        humans = self.human_rows(index, sc, judge)
+        for r in humans:
+            r.update(episode=index, seed=episode.episode_seed(self.seed, index), scenario=sc.name,
+                     planner=self.planner, agents=len(sc.autonomous()))
+        return rows, humans, last_t, time.monotonic() - wall_start
+
+    def human_rows(self, index, sc, judge):
+        """The pilot-model aircraft's rows: how each fared, and how it would
+        have flown alone (the same pilot, spawn and wind)."""
+        from sorts.experiments import disturbance
+        from sorts.maps import primitives
+
+        if not sc.humans():
+            return []
+        if self.library is None:
+            self.library = primitives.load_library(None)
+        seed = episode.episode_seed(self.seed, index)
+        out = []
+        for row in judge.human_rows():
+            spec = judge.specs[row["aircraft"]]
+            alone = disturbance.fly_alone(self.airport, spec, self.profiles[self.human_profile], seed, sc.wind,
+                                          self.library, self.max_episode)
+            r = disturbance.disturbance(row, alone, self.go_arounds[spec.id])
+            r.update(profile=self.human_profile, route=alone.route_type)
+            out.append(r)
+        return out
 
     def leave(self, ident, outcome, sc):
         """A landed aircraft rolls out (it stays traffic on the runway); any
@@ -260,13 +311,17 @@ class EpisodeManager:
             outcome = self.run_episode(index)
             if outcome is None:
                 break
-            rows, sim_t, wall = outcome
-            self.store.add_episode(rows)
+            rows, humans, sim_t, wall = outcome
+            self.store.add_episode(rows, humans)
             m = self.store.metrics()
-            print("[episode %d/%d] %s: %s | %.0f s sim in %.1f s wall | so far: success %.1f%%, LoS %.1f%% "
+            pilots = "" if not humans else " | pilots: %s" % ", ".join(
+                "%d %s%s" % (r["aircraft"], r["outcome"], "" if r["delay_s"] is None else " %+.0f s" % r["delay_s"])
+                for r in humans)
+            print("[episode %d/%d] %s: %s%s | %.0f s sim in %.1f s wall | so far: success %.1f%%, LoS %.1f%% "
                   "(%d aircraft)" % (index + 1, last, self.planner,
-                                     ", ".join("%d %s" % (r["aircraft"], r["outcome"]) for r in rows), sim_t, wall,
-                                     100 * m["success_rate"]["value"], 100 * m["los_rate"]["value"], m["aircraft"]),
+                                     ", ".join("%d %s" % (r["aircraft"], r["outcome"]) for r in rows), pilots, sim_t,
+                                     wall, 100 * m["success_rate"]["value"], 100 * m["los_rate"]["value"],
+                                     m["aircraft"]),
                   flush=True)
         if set(range(self.first_episode, last)) <= set(self.store.done_episodes()):
             m = self.store.metrics()

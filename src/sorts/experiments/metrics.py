@@ -192,3 +192,29 @@ def aggregate(rows):
         m, lo, hi = mean_interval([r.get(field) for r in source])
         out[key] = {"value": m, "ci95": [lo, hi]}
     return out
+
+
+def aggregate_humans(rows):
+    """metrics.json's `humans` block from the pilot-model rows of humans.csv
+    (sorts.experiments.disturbance): how they fared and how much the
+    autonomous aircraft disturbed them. delay_s and extra_distance_m are
+    against the same pilot flying the same scenario alone, for pilots that
+    landed both times."""
+    n = len(rows)
+    out = {"aircraft": n}
+    for outcome, key in (("success", "success_rate"), ("loss_of_separation", "los_rate"),
+                         ("runway_conflict", "runway_conflict_rate"), ("timeout", "timeout_rate"),
+                         ("off_track", "offtrack_rate")):
+        k = sum(1 for r in rows if r["outcome"] == outcome)
+        lo, hi = wilson_interval(k, n)
+        out[key] = {"value": k / n if n else None, "ci95": [lo, hi], "count": k}
+    for key in ("delay_s", "extra_distance_m"):
+        values = np.array([r[key] for r in rows if r.get(key) is not None], dtype=float)
+        m, lo, hi = mean_interval(list(values))
+        out[key] = {"median": float(np.median(values)) if len(values) else None,
+                    "p90": float(np.percentile(values, 90)) if len(values) else None,
+                    "mean": m, "ci95": [lo, hi], "count": int(len(values))}
+    caused = [int(r.get("go_arounds_caused") or 0) for r in rows]
+    out["go_arounds_caused"] = {"total": int(sum(caused)), "per_aircraft": (sum(caused) / n) if n else None,
+                                "aircraft_with_any": int(sum(1 for c in caused if c > 0))}
+    return out

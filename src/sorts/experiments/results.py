@@ -1,5 +1,7 @@
 """An experiment's output folder: episodes.csv (one row per autonomous
-aircraft per episode, appended and flushed as each episode ends), the
+aircraft per episode, appended and flushed as each episode ends), with
+pilot-model aircraft (self_play humans:=K) humans.csv (one row per such
+aircraft per episode: outcome and disturbance, HUMAN_COLUMNS), the
 episodes/ folder (tracks CSV, LCM log, PNG per episode) and metrics.json
 (aggregates with 95 % intervals). Re-opening a folder continues where a run
 stopped: finished episodes are kept and skipped, an unfinished one is run
@@ -21,16 +23,28 @@ COLUMNS = ["episode", "seed", "scenario", "planner", "agents", "aircraft", "runw
 NUMERIC = {"time_s", "closest_approach_m", "time_below_d_s", "reference_error_km", "reference_error_aligned_km",
            "decision_ms_median", "decision_ms_p95"}
 INTEGER = {"episode", "seed", "agents", "aircraft", "steps", "intent_fallbacks"}
+HUMAN_COLUMNS = ["episode", "seed", "scenario", "planner", "agents", "aircraft", "profile", "runway", "entry", "route",
+                 "outcome", "detail", "time_s", "distance_m", "closest_approach_m", "alone_outcome", "alone_time_s",
+                 "alone_distance_m", "delay_s", "extra_distance_m", "go_arounds", "go_arounds_alone",
+                 "go_arounds_caused"]
+HUMAN_NUMERIC = {"time_s", "distance_m", "closest_approach_m", "alone_time_s", "alone_distance_m", "delay_s",
+                 "extra_distance_m"}
+HUMAN_INTEGER = {"episode", "seed", "agents", "aircraft", "go_arounds", "go_arounds_alone", "go_arounds_caused"}
+# Arguments a resumed run must share with the one it continues, and what a
+# folder written before an argument existed meant by it.
+CONFIG_KEYS = {"agents": None, "planner": None, "seed": None, "scenario": None, "separation_m": None,
+               "runway": None, "compass": None, "max_episode_s": None, "budget": None, "separation_margin_m": None,
+               "humans": 0, "human_profile": "average"}
 
 
-def _parse(row):
+def _parse(row, numeric=NUMERIC, integer=INTEGER):
     out = dict(row)
-    for key in NUMERIC | INTEGER:
+    for key in numeric | integer:
         value = row.get(key, "")
         if value in ("", "None", None):
             out[key] = None
         else:
-            out[key] = int(value) if key in INTEGER else float(value)
+            out[key] = int(value) if key in integer else float(value)
     return out
 
 
@@ -40,7 +54,9 @@ class ResultStore:
         self.config = config
         os.makedirs(os.path.join(folder, "episodes"), exist_ok=True)
         self.csv_path = os.path.join(folder, "episodes.csv")
+        self.humans_path = os.path.join(folder, "humans.csv")
         self.rows = []
+        self.human_rows = []
         if os.path.isfile(self.csv_path):
             with open(self.csv_path, newline="") as f:
                 reader = csv.DictReader(f)
@@ -52,6 +68,7 @@ class ResultStore:
         else:
             with open(self.csv_path, "w", newline="") as f:
                 csv.DictWriter(f, COLUMNS).writeheader()
+        self._load_humans()
         with open(os.path.join(folder, "config.json"), "w") as f:
             json.dump(config, f, indent=2, sort_keys=True)
 
@@ -62,12 +79,37 @@ class ResultStore:
             return
         with open(path) as f:
             old = json.load(f)
-        keys = ("agents", "planner", "seed", "scenario", "separation_m", "runway", "compass", "max_episode_s",
-                "budget", "separation_margin_m")
-        diff = {k: (old.get(k), self.config.get(k)) for k in keys if old.get(k) != self.config.get(k)}
+        diff = {k: (old.get(k, before), self.config.get(k, before)) for k, before in CONFIG_KEYS.items()
+                if old.get(k, before) != self.config.get(k, before)}
         if diff:
             raise ValueError("%s holds a run with other arguments %s; resume with the same ones or use another "
                              "out folder" % (self.folder, diff))
+
+    def _load_humans(self):
+        """humans.csv's rows of finished episodes. Rows of an episode that
+        did not finish (written just before a stop) are dropped from the file:
+        that episode runs again."""
+        if not os.path.isfile(self.humans_path):
+            return
+        with open(self.humans_path, newline="") as f:
+            reader = csv.DictReader(f)
+            if reader.fieldnames != HUMAN_COLUMNS:
+                raise ValueError("%s: columns %s are not this version's %s; use another out folder"
+                                 % (self.humans_path, reader.fieldnames, HUMAN_COLUMNS))
+            try:
+                rows = [_parse(r, HUMAN_NUMERIC, HUMAN_INTEGER) for r in reader]
+            except ValueError as e:
+                raise ValueError("%s, row %d: %s" % (self.humans_path, reader.line_num, e)) from None
+        done = set(self.done_episodes())
+        self.human_rows = [r for r in rows if r["episode"] in done]
+        if len(self.human_rows) != len(rows):
+            tmp = self.humans_path + ".tmp"
+            with open(tmp, "w", newline="") as f:
+                writer = csv.DictWriter(f, HUMAN_COLUMNS)
+                writer.writeheader()
+                for r in self.human_rows:
+                    writer.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in HUMAN_COLUMNS})
+            os.replace(tmp, self.humans_path)
 
     def done_episodes(self):
         return sorted({r["episode"] for r in self.rows})
@@ -75,8 +117,21 @@ class ResultStore:
     def episode_path(self, episode, suffix):
         return os.path.join(self.folder, "episodes", "ep_%04d%s" % (episode, suffix))
 
-    def add_episode(self, rows):
-        """Append one finished episode's rows (flushed to disk at once)."""
+    def add_episode(self, rows, human_rows=()):
+        """Append one finished episode's rows (flushed to disk at once): its
+        pilot-model rows to humans.csv first, then its autonomous rows to
+        episodes.csv, which mark the episode done."""
+        if human_rows:
+            new = not os.path.isfile(self.humans_path)
+            with open(self.humans_path, "a", newline="") as f:
+                writer = csv.DictWriter(f, HUMAN_COLUMNS)
+                if new:
+                    writer.writeheader()
+                for r in human_rows:
+                    writer.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in HUMAN_COLUMNS})
+                f.flush()
+                os.fsync(f.fileno())
+            self.human_rows.extend(human_rows)
         with open(self.csv_path, "a", newline="") as f:
             writer = csv.DictWriter(f, COLUMNS)
             for r in rows:
@@ -91,6 +146,8 @@ class ResultStore:
         out = dict(self.config)
         out["episodes"] = len(episodes)
         out.update(metrics.aggregate(self.rows))
+        if self.human_rows or self.config.get("humans"):
+            out["humans"] = metrics.aggregate_humans(self.human_rows)
         path = os.path.join(self.folder, "metrics.json")
         tmp = path + ".tmp"
         with open(tmp, "w") as f:

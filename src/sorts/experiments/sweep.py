@@ -189,7 +189,9 @@ def run(job_list, out, seed=1, workers=2, launch_args=(), log=print, command=ros
 
 
 def merge(dirs, out):
-    """Join chunk folders (any depth below dirs) into out/<planner>_<agents>/."""
+    """Join chunk folders (any depth below dirs) into out/<planner>_<agents>/
+    (episodes.csv, humans.csv when the chunks have pilot-model aircraft, the
+    episode files, metrics.json)."""
     groups = {}
     target_root = os.path.realpath(out)
     for d in dirs:
@@ -209,7 +211,7 @@ def merge(dirs, out):
         config = dict(parts[0][1], first_episode=0)
         if os.path.isdir(target):
             shutil.rmtree(target)
-        rows, seen = [], set()
+        rows, humans, seen = [], [], set()
         for folder, cfg in sorted(parts):
             with open(os.path.join(folder, "episodes.csv"), newline="") as f:
                 mine = [results._parse(r) for r in csv.DictReader(f)]
@@ -218,6 +220,11 @@ def merge(dirs, out):
             taken = {r["episode"] for r in mine} - seen
             rows.extend(r for r in mine if r["episode"] in taken)
             seen |= taken
+            pilots = os.path.join(folder, "humans.csv")
+            if os.path.isfile(pilots):
+                with open(pilots, newline="") as f:
+                    humans.extend(r for r in (results._parse(r, results.HUMAN_NUMERIC, results.HUMAN_INTEGER)
+                                              for r in csv.DictReader(f)) if r["episode"] in taken)
             for name in os.listdir(os.path.join(folder, "episodes")):
                 match = EPISODE_FILE.match(name)
                 if match and int(match.group(1)) not in taken:
@@ -226,7 +233,7 @@ def merge(dirs, out):
                 shutil.copy2(os.path.join(folder, "episodes", name), os.path.join(target, "episodes", name))
         config["episodes"] = len({r["episode"] for r in rows})
         store = results.ResultStore(target, config)
-        store.add_episode(rows)
+        store.add_episode(rows, humans)
         store.metrics()
         merged.append(target)
     return merged

@@ -24,7 +24,10 @@ Clock modes (~clock_mode): `realtime` paces sim time to the wall clock times
 ~real_time_factor; `lockstep` runs as fast as it can and, at every decision
 picture, waits until each autonomous aircraft has answered (or
 ~decision_deadline wall seconds pass: the aircraft keeps its last command and
-the miss is counted).
+the miss is counted). With ~paced_humans (lockstep only; self_play.launch
+sets it) every human aircraft is flown by a node that answers every picture
+(the reactive pilot model): the simulator waits for those answers at every
+picture, and applies a human's set-points only at the picture they answer.
 
 Lockstep is deterministic: nothing depends on wall-clock timing or load.
 A command is applied only at the step of the decision picture it answers
@@ -117,8 +120,13 @@ class FlightSimNode:
         self.wait_for_subscribers = int(rospy.get_param("~wait_for_subscribers", 0))
         # Lockstep: every picture waits for the judge's /flight_sim/judged.
         self.wait_for_judge = bool(rospy.get_param("~wait_for_judge", False))
+        # Lockstep: human aircraft answer every picture (pilot models, not people).
+        self.paced_humans = bool(rospy.get_param("~paced_humans", False))
         if self.mode not in ("realtime", "lockstep"):
             raise ValueError("~clock_mode must be 'realtime' or 'lockstep', not %r" % self.mode)
+        if self.paced_humans and self.mode != "lockstep":
+            raise ValueError("~paced_humans needs ~clock_mode lockstep (in realtime every command applies as it "
+                             "comes)")
         if not (self.rate > 0 and self.decision_period > 0 and self.real_time_factor > 0):
             raise ValueError("~rate, ~decision_period and ~real_time_factor must be positive")
 
@@ -134,6 +142,10 @@ class FlightSimNode:
         self.pending_stamp = None                # the decision picture answers are for
         self.accepting = False                   # lockstep: still waiting for answers to it
         self.judged_stamp = None                 # the last picture the judge is done with
+        self.paced = set()                       # paced human aircraft (answer every picture)
+        self.picture_stamp = None                # the picture paced humans answer
+        self.humans_answered = set()
+        self.accepting_humans = False            # lockstep: still waiting for the paced humans' answers
         self.epoch = 0                           # counts resets: a wait or a step loop ends with its episode
         # A held reset: no steps, no pictures until release. With a judge the
         # simulator starts held: the episode manager resets and releases it.
@@ -188,9 +200,11 @@ class FlightSimNode:
         script = load_script(script_file, script_id) if role == simulator.SCRIPTED else None
         with self.lock:
             self.sim.spawn(aircraft_id, role, position, heading, airspeed, script, offset)
-            if role == simulator.AUTONOMOUS:
+            if role == simulator.AUTONOMOUS or (role == simulator.HUMAN and self.paced_humans):
                 self.misses.setdefault(aircraft_id, 0)
                 self.late.setdefault(aircraft_id, 0)
+            if role == simulator.HUMAN and self.paced_humans:
+                self.paced.add(aircraft_id)
         rospy.loginfo("flight_sim: spawned %s aircraft %d", simulator.ROLE_NAMES[role], aircraft_id)
         self.event("spawn", aircraft_id, simulator.ROLE_NAMES[role])
 
@@ -211,6 +225,7 @@ class FlightSimNode:
                 return RemoveAircraftResponse(False, str(e))
             self.misses.pop(req.id, None)
             self.late.pop(req.id, None)
+            self.paced.discard(req.id)
         rospy.loginfo("flight_sim: removed aircraft %d", req.id)
         self.event("removed", req.id, "by request")
         return RemoveAircraftResponse(True, "")
@@ -238,6 +253,7 @@ class FlightSimNode:
             self.sim.reset(wind)
             self.misses.clear()
             self.late.clear()
+            self.paced.clear()
             self.judge_misses = 0
             self.decisions = 0
             self._restart_schedule()
@@ -307,14 +323,17 @@ class FlightSimNode:
     def _restart_schedule(self):
         """The decision schedule starts again: the next picture is a decision picture."""
         self.picture = 0
-        self.pending_stamp = self.judged_stamp = None
-        self.accepting = False
+        self.pending_stamp = self.judged_stamp = self.picture_stamp = None
+        self.accepting = self.accepting_humans = False
         self.answered = set()
+        self.humans_answered = set()
         self.wall_start, self.sim_start = time.monotonic(), self.sim.time
 
     # ---- commands ------------------------------------------------------------
     def on_command(self, msg):
         with self.lock:
+            if msg.aircraft_id in self.paced:
+                return self._on_paced_command(msg)
             if self.mode == "lockstep" and msg.mode == AircraftCommand.MODE_PRIMITIVE:
                 if msg.aircraft_id not in self.sim.aircraft or self.sim.on_runway(msg.aircraft_id):
                     # Its aircraft left or landed (failed, reset, rolling out) while it
@@ -342,6 +361,29 @@ class FlightSimNode:
             if self.pending_stamp is not None and msg.decision_stamp == self.pending_stamp:
                 self.answered.add(msg.aircraft_id)
                 self.answer_event.set()
+
+    def _on_paced_command(self, msg):
+        """A paced human's answer (under the lock): applied only at the
+        picture it answers, like a planner's."""
+        if self.sim.on_runway(msg.aircraft_id):
+            return
+        if msg.mode != AircraftCommand.MODE_SETPOINTS:
+            rospy.logwarn_throttle(2.0, "flight_sim: human aircraft %d takes set-points, not primitives"
+                                   % msg.aircraft_id)
+        elif not (self.accepting_humans and msg.decision_stamp == self.picture_stamp):
+            self.late[msg.aircraft_id] = self.late.get(msg.aircraft_id, 0) + 1
+            rospy.logwarn_throttle(2.0, "flight_sim: refused a late answer from human aircraft %d (for the picture "
+                                        "at %.1f s; now %.1f s)" % (msg.aircraft_id, msg.decision_stamp.to_sec(),
+                                                                    self.sim.time))
+            return
+        else:
+            ok, reason = self.sim.command_setpoints(msg.aircraft_id, msg.airspeed, msg.bank, msg.vertical_rate)
+            if reason:
+                rospy.logwarn_throttle(2.0, "flight_sim: %saircraft %d: %s" % ("" if ok else "command refused: ",
+                                                                               msg.aircraft_id, reason))
+        if msg.decision_stamp == self.picture_stamp:
+            self.humans_answered.add(msg.aircraft_id)
+            self.answer_event.set()
 
     def on_judged(self, msg):
         with self.lock:
@@ -373,6 +415,10 @@ class FlightSimNode:
                 self.answered = set()
                 self.accepting = True
                 self.decisions += 1
+            if self.paced:
+                self.picture_stamp = stamp
+                self.humans_answered = set()
+                self.accepting_humans = True
             # Copied under the lock: a removal may come in while we publish.
             misses = sorted(self.misses.items())
             late = [self.late.get(i, 0) for i, _ in misses]
@@ -411,7 +457,8 @@ class FlightSimNode:
 
     def wait_lockstep(self, stamp, decision, epoch):
         """Lockstep: block until every autonomous aircraft answered the decision
-        picture (when it is one) and the judge is done with the picture (with
+        picture (when it is one), every paced human aircraft answered the
+        picture, and the judge is done with the picture (with
         ~wait_for_judge), or ~decision_deadline wall seconds passed, or a reset
         ended the episode. Answers that come later are refused (on_command)."""
         deadline = time.monotonic() + self.deadline
@@ -420,13 +467,15 @@ class FlightSimNode:
                 if self.epoch != epoch:
                     return
                 waiting = [i for i in self.misses if i in self.sim.aircraft and not self.sim.on_runway(i)
-                           and i not in self.answered] if decision else []
+                           and i not in self.paced and i not in self.answered] if decision else []
+                waiting += [i for i in sorted(self.paced) if i in self.sim.aircraft and not self.sim.on_runway(i)
+                            and i not in self.humans_answered]
                 unjudged = self.wait_for_judge and self.judged_stamp != stamp
                 if not waiting and not unjudged:
-                    self.accepting = False
+                    self.accepting = self.accepting_humans = False
                     return
                 if time.monotonic() >= deadline:
-                    self.accepting = False
+                    self.accepting = self.accepting_humans = False
                     for i in waiting:
                         self.misses[i] += 1
                     if waiting:
@@ -464,7 +513,7 @@ class FlightSimNode:
             stamp = self.publish(decision, epoch)
             if stamp is None:
                 continue
-            if self.mode == "lockstep" and (decision or self.wait_for_judge):
+            if self.mode == "lockstep" and (decision or self.wait_for_judge or self.paced):
                 self.wait_lockstep(stamp, decision, epoch)
             for _ in range(steps_per_picture):
                 with self.lock:

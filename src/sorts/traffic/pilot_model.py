@@ -166,6 +166,50 @@ class _Follower:
         return _wrap(h2 - h1)
 
 
+class RouteGuidance:
+    """A pilot's guidance along a route, one step at a time: which leg it is
+    on (switching legs as the aircraft gets there, with fly-by turns), and
+    the yaw rate and vertical rate that fly it. ``fly`` integrates a whole
+    route with it; ``sorts.pilot`` flies it online in the simulator."""
+
+    def __init__(self, route, pilot, field_elevation):
+        self.route, self.pilot = route, pilot
+        self._f = _Follower(route, pilot, field_elevation)
+        self.course, self.to_go = None, 0.0
+
+    @property
+    def index(self):
+        return self._f.index
+
+    @property
+    def legs(self):
+        return self._f.legs
+
+    @property
+    def leg(self):
+        """The leg being flown (the last one once the route is done)."""
+        return self._f.legs[min(self._f.index, len(self._f.legs) - 1)]
+
+    def update(self, x, y, v):
+        """Move on to the next leg where the aircraft is past this one's
+        turn point; True when the route is done."""
+        f = self._f
+        self.course, self.to_go = None, 0.0
+        while not _done(f, self.route, x, y) and not f.legs[f.index].orbit:
+            self.course, self.to_go = _course(f, x, y, v, self.pilot)
+            if self.course is not None:
+                break                          # else: switched leg, guide on the new one
+        return _done(f, self.route, x, y)
+
+    def turn_rate(self, psi, v, wind, dt):
+        """Yaw rate [rad/s] that flies the current leg (after ``update``)."""
+        return _turn_rate(self._f, self.leg, self.course, psi, v, float(wind[0]), float(wind[1]), self.pilot, dt)
+
+    def vertical_rate(self, x, y, z, v):
+        """Vertical rate [m/s] that flies the current leg (after ``update``)."""
+        return _vertical_rate(self._f, self.leg, x, y, z, v, self.to_go, self.pilot)
+
+
 def fly(route, pilot, wind, field_elevation, t0=0, dt=0.5, max_time=5400.0):
     """Fly ``route`` from ``t0`` in a steady ``wind`` (wx, wy) [m/s]; a Flight at 1 Hz.
 
@@ -174,7 +218,7 @@ def fly(route, pilot, wind, field_elevation, t0=0, dt=0.5, max_time=5400.0):
     ``route.end_radius`` from ``route.end_centre``. ``completed`` is False when
     ``max_time`` ran out first.
     """
-    f = _Follower(route, pilot, field_elevation)
+    guidance = RouteGuidance(route, pilot, field_elevation)
     wx, wy = float(wind[0]), float(wind[1])
     x, y, z = route.start
     psi, v = route.start_heading, route.start_speed
@@ -183,28 +227,22 @@ def fly(route, pilot, wind, field_elevation, t0=0, dt=0.5, max_time=5400.0):
     rec = {k: [] for k in ("x", "y", "z", "v", "psi", "bank", "vz", "phase")}
     completed, step, limit = False, 0, int(max_time / dt)
     while step <= limit:
-        course, to_go = None, 0.0
-        while not _done(f, route, x, y) and not f.legs[f.index].orbit:
-            course, to_go = _course(f, x, y, v, pilot)
-            if course is not None:
-                break                          # else: switched leg, guide on the new one
-        done = _done(f, route, x, y)
+        done = guidance.update(x, y, v)
+        leg = guidance.leg
         if step % steps_per_sample == 0:
-            leg_name = f.legs[min(f.index, len(f.legs) - 1)].name
             for k, val in (("x", x), ("y", y), ("z", z), ("v", v), ("psi", psi),
-                           ("bank", bank), ("vz", vz), ("phase", leg_name)):
+                           ("bank", bank), ("vz", vz), ("phase", leg.name)):
                 rec[k].append(val)
             if done:
                 completed = True
                 break
-        leg = f.legs[min(f.index, len(f.legs) - 1)]
         # Past the end, fly straight on to the next whole second.
-        rate = 0.0 if done else _turn_rate(f, leg, course, psi, v, wx, wy, pilot, dt)
+        rate = 0.0 if done else guidance.turn_rate(psi, v, (wx, wy), dt)
         bank = math.atan(rate * v / G)
         psi = _wrap(psi + rate * dt)
         # Airspeed and vertical rate.
         v += max(-pilot.accel * dt, min(pilot.accel * dt, leg.speed - v))
-        vz = vz if done else _vertical_rate(f, leg, x, y, z, v, to_go, pilot)
+        vz = vz if done else guidance.vertical_rate(x, y, z, v)
         vh = math.sqrt(max(v * v - vz * vz, 1.0))
         x += (vh * math.cos(psi) + wx) * dt
         y += (vh * math.sin(psi) + wy) * dt

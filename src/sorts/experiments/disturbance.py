@@ -1,0 +1,91 @@
+"""How much the autonomous aircraft disturbed the pilots they flew with.
+
+Each pilot-model aircraft of an episode is flown once more, alone: the same
+pilot (profile and seed), from the same spawn, in the same wind, through the
+same simulator core (``sorts.sim.simulator``, 20 Hz) with a picture and an
+answer every sim second, judged by the same ``EpisodeJudge``. That is what
+the lockstep episode does too, so a pilot that nobody disturbed has the
+same track alone and in the episode, and the differences are the
+disturbance: extra flight time to landing, extra distance flown, and
+go-arounds caused (go-arounds in the episode less those alone).
+"""
+
+import dataclasses
+
+from sorts.experiments import episode
+from sorts.pilot.reactive import ReactivePilot
+from sorts.sim import simulator
+from sorts.sim.flight_dynamics import Wind
+
+PICTURE_S = 1.0
+
+
+@dataclasses.dataclass
+class PilotFlight:
+    outcome: str
+    time_s: float          # to the outcome [s] (None when undecided)
+    distance_m: float      # horizontal distance flown to it [m]
+    go_arounds: int
+    events: list           # (t, kind, text) of the pilot
+    route_type: str        # how it entered the pattern
+
+
+def fly_pilots(airport, scenario, pilots, library=None, max_time=1200.0, dt=0.05, separation=500.0):
+    """Fly a scenario whose judged aircraft are all pilot-model aircraft
+    (``pilots``: {id: ReactivePilot}) in the simulator core, a picture and an
+    answer every second, judged like an episode. Returns ({id: PilotFlight},
+    the judge)."""
+    sim = simulator.Simulator(library, airport, dt=dt, wind=Wind(steady=list(scenario.wind)))
+    for spec in scenario.aircraft:
+        sim.spawn(spec.id, spec.role, spec.position, spec.heading, spec.airspeed)
+    judge = episode.EpisodeJudge(airport, scenario, separation, max_time)
+    events = {i: [] for i in pilots}
+    steps = int(round(PICTURE_S / dt))
+    while True:
+        states = sim.states()
+        for ident, outcome, _ in judge.update(sim.time, states, decision=False):
+            if outcome == "success":
+                sim.land(ident, airport.runway_index(judge.specs[ident].runway))
+            else:
+                sim.remove(ident)
+        if judge.done():
+            break
+        for ident, pilot in pilots.items():
+            if not judge.active(ident):
+                continue
+            cmd = pilot.command(sim.time, states)
+            events[ident] += pilot.drain_events()
+            if cmd is not None:
+                sim.command_setpoints(ident, *cmd)
+        for _ in range(steps):
+            sim.step()
+    flights = {}
+    for row in judge.human_rows():
+        ident = row["aircraft"]
+        flights[ident] = PilotFlight(row["outcome"], row["time_s"], row["distance_m"], pilots[ident].go_arounds,
+                                     events[ident], pilots[ident].route_type)
+    return flights, judge
+
+
+def fly_alone(airport, spec, profile, seed, wind=(0.0, 0.0, 0.0), library=None, max_time=1200.0):
+    """One pilot-model aircraft of an episode flown alone (a PilotFlight)."""
+    alone = episode.Scenario("alone", [spec], tuple(wind))
+    start = {"position": spec.position, "heading": spec.heading}
+    pilot = ReactivePilot(airport, spec.id, spec.runway, profile, seed, start)
+    flights, _ = fly_pilots(airport, alone, {spec.id: pilot}, library, max_time)
+    return flights[spec.id]
+
+
+def disturbance(row, alone, go_arounds):
+    """A human row of an episode (EpisodeJudge.human_rows) with the pilot's
+    figures alone and the differences: delay_s, extra_distance_m (both only
+    when it landed in both), go_arounds (in the episode), go_arounds_alone,
+    go_arounds_caused."""
+    out = dict(row)
+    both = row["outcome"] == "success" and alone.outcome == "success"
+    out.update(alone_outcome=alone.outcome, alone_time_s=alone.time_s, alone_distance_m=alone.distance_m,
+               delay_s=(row["time_s"] - alone.time_s) if both else None,
+               extra_distance_m=(row["distance_m"] - alone.distance_m) if both else None,
+               go_arounds=go_arounds, go_arounds_alone=alone.go_arounds,
+               go_arounds_caused=max(go_arounds - alone.go_arounds, 0))
+    return out
