@@ -7,9 +7,13 @@ the shared runway: each lands no sooner than the airport's runway
 occupancy time after the one before, with no runway conflict) or "decided"
 (every aircraft has an outcome);
 ~min_closest_m: with "decided", no aircraft came closer than this to another
-(0: not checked); ~timeout: wall seconds to wait."""
+(0: not checked); ~humans: pilot-model aircraft per episode (ids after the
+autonomous ones; with "landed" or "sequenced" they must land too, keep
+separation and have their disturbance against flying alone in humans.csv,
+and "sequenced" orders all landings); ~timeout: wall seconds to wait."""
 import csv
 import json
+import math
 import os
 import time
 import unittest
@@ -26,6 +30,7 @@ class SelfPlay(unittest.TestCase):
         expect = rospy.get_param("~expect", "decided")
         min_closest = float(rospy.get_param("~min_closest_m", 0.0))
         agents = int(rospy.get_param("~agents"))
+        humans = int(rospy.get_param("~humans", 0))
         deadline = time.monotonic() + float(rospy.get_param("~timeout", 600.0))
         metrics_path = os.path.join(out, "metrics.json")
         while time.monotonic() < deadline and not rospy.is_shutdown():
@@ -46,10 +51,25 @@ class SelfPlay(unittest.TestCase):
                 self.assertTrue(r["closest_approach_m"] == "" or float(r["closest_approach_m"]) >= 500.0, r)
             elif min_closest > 0.0:
                 self.assertTrue(r["closest_approach_m"] == "" or float(r["closest_approach_m"]) >= min_closest, r)
+        pilots = []
+        if humans:
+            with open(os.path.join(out, "humans.csv"), newline="") as f:
+                pilots = list(csv.DictReader(f))
+            self.assertEqual(len(pilots), episodes * humans, "every pilot-model aircraft has a row")
+            self.assertEqual(sorted({r["aircraft"] for r in pilots}), [str(i) for i in range(agents, agents + humans)])
+            for r in pilots:
+                if expect in ("landed", "sequenced"):
+                    self.assertEqual(r["outcome"], "success", r)
+                    self.assertGreaterEqual(float(r["closest_approach_m"]), 500.0, r)
+                    self.assertEqual(r["alone_outcome"], "success", r)
+                    self.assertTrue(math.isfinite(float(r["delay_s"])), r)   # landed both times: a delay
+                    self.assertGreaterEqual(int(r["go_arounds_caused"]), 0, r)
+            with open(os.path.join(out, "metrics.json")) as f:
+                self.assertEqual(json.load(f)["humans"]["aircraft"], episodes * humans)
         if expect == "sequenced":
             occupancy = float(rospy.get_param("/airport/runway_use/occupancy_s"))
             for e in range(episodes):
-                landings = sorted(float(r["time_s"]) for r in rows if int(r["episode"]) == e)
+                landings = sorted(float(r["time_s"]) for r in rows + pilots if int(r["episode"]) == e)
                 gaps = [b - a for a, b in zip(landings, landings[1:])]
                 self.assertTrue(all(g >= occupancy for g in gaps),
                                 "episode %d: landings at %s s, closer than the %.0f s the runway stays occupied"

@@ -52,6 +52,7 @@ from sorts.traffic.pilot_model import G, Leg, Route, RouteGuidance
 
 GIVE_WAY_TURN = math.radians(45.0)
 GIVE_WAY_MIN_S = 15.0
+TRAIL_M = 3000.0                    # traffic ahead the same way this close is followed at its speed
 SIDESTEP_M = 600.0                  # a go-around's offset from the centreline: beyond the 500 m separation
 VERTICAL_BAND_M = 150.0
 EXTENSION_STEP_M = 300.0
@@ -125,8 +126,12 @@ class StandardCircuit:
 class ReactivePilot:
     """One pilot-model aircraft. ``command(t, picture)`` once per picture."""
 
-    def __init__(self, airport, aircraft_id, runway, profile, seed, start):
-        """start: the aircraft's state dict (position, heading) where it is spawned."""
+    def __init__(self, airport, aircraft_id, runway, profile, seed, start, route_type=None, pilot=None):
+        """start: the aircraft's state dict (position, heading) where it is
+        spawned; route_type: one of pattern_routes.ARRIVAL_ROUTES, or None
+        to draw it as the generator's pilots do from the sector it comes from;
+        pilot: its pattern geometry and speeds (pilot_model.PilotParams), or
+        None to draw them as the generator does."""
         index = airport.runway_index(runway)
         if index < 0:
             raise ValueError("pilot model for aircraft %d: unknown runway %r (airport has %s)" % (
@@ -141,17 +146,22 @@ class ReactivePilot:
         # turn leaves a final it can be stabilised on (the generator draws
         # bases from 350 m past the threshold, as two real tracks turn).
         drawn = pilot_model.sample_pilot(pilot_rng, airport)
+        drawn = drawn if pilot is None else pilot
         self.params = dataclasses.replace(drawn, end_before_threshold=-pattern_routes.TOUCHDOWN_BEYOND_THRESHOLD,
                                           base_extension=max(drawn.base_extension, MIN_BASE_EXTENSION_M))
         self.builder = pattern_routes.ArrivalBuilder(airport, self.frame, self.params, route_rng)
         x, y, z = (float(v) for v in start["position"])
         weights = pattern_routes.arrival_route_weights(self.frame.sector(x, y))
         names = sorted(weights)
-        self.route_type = names[int(route_rng.choice(len(names), p=[weights[n] for n in names]))]
+        drawn_route = names[int(route_rng.choice(len(names), p=[weights[n] for n in names]))]
+        if route_type is not None and route_type not in pattern_routes.ARRIVAL_ROUTES:
+            raise ValueError("pilot model for aircraft %d: unknown route %r (one of %s)" % (
+                aircraft_id, route_type, ", ".join(pattern_routes.ARRIVAL_ROUTES)))
+        self.route_type = route_type or drawn_route
         route = self.builder.build((x, y), self.route_type, z)
         self.touchdown = route.touchdown
         self.guidance = RouteGuidance(route, self.params, airport.field_elevation)
-        self.history = collections.deque()       # (t, [Traffic]) of the other aircraft
+        self.history = collections.deque()       # (t, [Traffic] of the others, its own Traffic) per picture
         self.events = []                         # (t, kind, text) not yet drained
         self.go_arounds = 0
         self.extension = 0.0
@@ -159,16 +169,18 @@ class ReactivePilot:
         self.give_way = None                     # (other id, course before, course, until t) while giving way
         self.complies = {}                       # (other id, kind) -> acts on it?
         self.landed = False
+        self.follow_speed = None                 # [m/s] slowed to the traffic it follows
 
     # ---- what it sees ---------------------------------------------------------------
     def _seen(self, t):
-        """The others as seen reaction_time_s ago (nothing before the first such picture)."""
+        """The picture of reaction_time_s ago: (the others, its own state
+        then); ([], None) before the first such picture."""
         cutoff = t - self.profile.reaction_time_s + 1e-6
         while len(self.history) > 1 and self.history[1][0] <= cutoff:
             self.history.popleft()
         if self.history and self.history[0][0] <= cutoff:
-            return self.history[0][1]
-        return []
+            return self.history[0][1], self.history[0][2]
+        return [], None
 
     def _acts(self, other, kind):
         key = (other, kind)
@@ -193,8 +205,9 @@ class ReactivePilot:
         if own is None or own.get("on_runway"):
             self.landed = self.landed or bool(own is not None and own.get("on_runway"))
             return None
-        self.history.append((t, [Traffic.from_state(s) for s in picture if int(s["id"]) != self.id]))
-        seen = self._seen(t)
+        self.history.append((t, [Traffic.from_state(s) for s in picture if int(s["id"]) != self.id],
+                             Traffic.from_state(own)))
+        seen, then = self._seen(t)
         x, y, z = (float(v) for v in own["position"])
         psi, v = float(own["heading"]), max(float(own["airspeed"]), 1.0)
         vz_now = float(own.get("vertical_rate", 0.0))
@@ -205,7 +218,7 @@ class ReactivePilot:
         course = math.atan2(float(vel[1]), float(vel[0]))
 
         done = self.guidance.update(x, y, v)
-        self._react(t, x, y, z, course, vel, seen, done)
+        self._react(t, x, y, z, course, vel, seen, then, done)
         self.guidance.update(x, y, v)
         leg = self.guidance.leg
         if self.give_way is not None:
@@ -218,10 +231,12 @@ class ReactivePilot:
         else:
             rate = self.guidance.turn_rate(psi, v, wind, 1.0)
         bank = math.atan(rate * vh / G)
-        return leg.speed, bank, self.guidance.vertical_rate(x, y, z, v)
+        speed = leg.speed if self.follow_speed is None else max(min(leg.speed, self.follow_speed),
+                                                                 pilot_model.MIN_AIRSPEED)
+        return speed, bank, self.guidance.vertical_rate(x, y, z, v)
 
     # ---- reactions ------------------------------------------------------------------
-    def _react(self, t, x, y, z, course, vel, seen, done):
+    def _react(self, t, x, y, z, course, vel, seen, then, done):
         p = self.profile
         phase = self.guidance.leg.name
         u, _ = self.frame.from_map(x, y)
@@ -254,7 +269,9 @@ class ReactivePilot:
                 self._extend(t, x, y, z, "%.0f m behind aircraft %d" % (gap, other))
 
         # Right of way.
-        self._right_of_way(t, x, y, z, course, vel, seen)
+        if then is not None:
+            self._right_of_way(t, course, then, seen)
+            self.follow_speed = self._follow_speed(course, then, seen)
 
     def _at_base_turn(self):
         """On the downwind leg that ends at the base turn, near its turn point."""
@@ -308,9 +325,12 @@ class ReactivePilot:
         if self.extension == EXTENSION_STEP_M:
             self._event(t, "extend_downwind", why)
 
-    def _right_of_way(self, t, x, y, z, course, vel, seen):
+    def _right_of_way(self, t, course, then, seen):
+        """Conflicts are judged on the picture it saw (its own state then and
+        the others' then), and acted on from where it is now."""
         p = self.profile
-        own_v = np.array([float(vel[0]), float(vel[1])])
+        x, y, z = then.x, then.y, then.z
+        own_v = np.array([then.vx, then.vy])
         speed = max(float(np.linalg.norm(own_v)), 1.0)
         worst = None
         for s in seen:
@@ -321,7 +341,10 @@ class ReactivePilot:
             if d >= p.conflict_distance_m:
                 continue
             imminent = d < 0.5 * p.conflict_distance_m and t_cpa < 20.0
-            if (imminent or (self._gives_way(course, r, s, self._entering(), self._in_pattern(s))
+            # Entering behind one in the pattern, it follows it (the sequencing spaces them).
+            yields = self._entering() and self._in_pattern(s) and \
+                self.circuit.to_go(s.x, s.y) > self.circuit.to_go(x, y)
+            if (imminent or (self._gives_way(course, r, own_v, s, yields)
                              and self._acts(s.id, "right_of_way"))) \
                     and (worst is None or d < worst[0]):
                 worst = (d, s, r, other_v, imminent)
@@ -345,6 +368,22 @@ class ReactivePilot:
             self.give_way = (s.id, course, self._escape(course, speed, r, other_v, imminent), t + GIVE_WAY_MIN_S)
             self._event(t, "give_way", "turned for aircraft %d (%s, closest %.0f m predicted)" % (
                 s.id, "too close" if imminent else "it has the right of way", d))
+
+    def _follow_speed(self, course, then, seen):
+        """Behind traffic going its way, closer than TRAIL_M: fly no faster
+        than its ground speed less 1 m/s (a pilot does not overtake in the
+        pattern); None when there is none."""
+        speeds = []
+        for s in seen:
+            r = np.array([s.x - then.x, s.y - then.y])
+            dist = float(np.linalg.norm(r))
+            if s.on_runway or dist > TRAIL_M or abs(s.z - then.z) > VERTICAL_BAND_M:
+                continue
+            bearing = _wrap(math.atan2(r[1], r[0]) - course)
+            crossing = abs(_wrap(math.atan2(s.vy, s.vx) - course))
+            if abs(bearing) < math.radians(60.0) and crossing < math.radians(60.0):
+                speeds.append(math.hypot(s.vx, s.vy) - 1.0)
+        return min(speeds) if speeds else None
 
     def _escape(self, course, speed, r, other_v, imminent):
         """The ground course to give way on: the smallest turn after which
@@ -383,21 +422,23 @@ class ReactivePilot:
         return on_downwind or on_base_or_final
 
     @staticmethod
-    def _gives_way(course, r, other, entering, other_in_pattern):
+    def _gives_way(course, r, own_v, other, yields):
         """FAR 91.113: does this aircraft give way to `other` (relative
-        position r)? Entering the pattern, to one flying it (AC 90-66C:
-        aircraft entering give way to those in the pattern); otherwise
+        position r)? `yields`: it is entering the pattern ahead of one flying
+        it (AC 90-66C: aircraft entering give way to those in the pattern);
+        otherwise
         converging: the one on the right has the right of way; head-on: both
-        alter right; overtaking: the overtaken one has it."""
-        if entering and other_in_pattern:
-            return True
+        alter right. Ahead of it the same way, it does not overtake but
+        follows at its speed (the overtaking rule does not arise) and the
+        sequencing spaces them."""
         bearing = _wrap(math.atan2(r[1], r[0]) - course)            # + left, - right
-        other_course = math.atan2(other.vy, other.vx)
-        crossing = abs(_wrap(other_course - course))
+        crossing = abs(_wrap(math.atan2(other.vy, other.vx) - course))
+        if abs(bearing) < math.radians(60.0) and crossing < math.radians(60.0):
+            return False    # ahead, the same way: it follows, at its speed (_follow_speed), spaced by sequencing
+        if yields:
+            return True
         if abs(bearing) < math.radians(20.0) and crossing > math.radians(160.0):
             return True                                             # head-on
         if -math.radians(112.5) < bearing < 0.0:
             return True                                             # it is on the right
-        if abs(bearing) < math.radians(60.0) and crossing < math.radians(50.0):
-            return True                                             # overtaking it
         return False
