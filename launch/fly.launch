@@ -10,9 +10,10 @@
      with gamepad:=false, e.g. the `joy` package's joy_node. -->
 <launch>
   <arg name="input" default="keyboard" doc="keyboard | joystick"/>
-  <arg name="second_pilot" default="none" doc="none | sorts | baseline (pilot_model: #15 part 2, not yet)"/>
-  <arg name="scenario" doc="scenario YAML: aircraft 0 role human; aircraft 1 autonomous when there is a second pilot"
-       default="$(eval find('sorts') + '/config/scenarios/fly/' + ('alone.yaml' if second_pilot == 'none' else 'with_second_pilot.yaml'))"/>
+  <arg name="second_pilot" default="none" doc="none | sorts | baseline | pilot_model"/>
+  <arg name="scenario" doc="scenario YAML: aircraft 0 role human; aircraft 1 autonomous with a planner as second pilot, human with pilot_model"
+       default="$(eval find('sorts') + '/config/scenarios/fly/' + {'none': 'alone.yaml', 'pilot_model': 'with_pilot_model.yaml'}.get(second_pilot, 'with_second_pilot.yaml'))"/>
+  <arg name="pilot_profile" default="average" doc="second_pilot:=pilot_model: its profile (config/pilot_profiles.yaml)"/>
   <arg name="runway" default="26" doc="the second pilot's runway"/>
   <arg name="second_pilot_entry" default="W" doc="the second pilot's entry direction (its arrival reference path)"/>
   <arg name="real_time_factor" default="1.0" doc="sim seconds per wall second"/>
@@ -26,10 +27,10 @@
     <param name="level" value="fatal"/>
     <param name="text" value="fly.launch: input:=$(arg input) is not one of keyboard, joystick"/>
   </node>
-  <node if="$(eval second_pilot not in ('none', 'sorts', 'baseline'))" pkg="sorts" type="launch_message"
+  <node if="$(eval second_pilot not in ('none', 'sorts', 'baseline', 'pilot_model'))" pkg="sorts" type="launch_message"
         name="bad_second_pilot" required="true" output="screen">
     <param name="level" value="fatal"/>
-    <param name="text" value="fly.launch: second_pilot:=$(arg second_pilot) is not one of none, sorts, baseline (the reactive pilot model comes with #15 part 2)"/>
+    <param name="text" value="fly.launch: second_pilot:=$(arg second_pilot) is not one of none, sorts, baseline, pilot_model"/>
   </node>
 
   <include file="$(find sorts)/launch/flight_sim.launch">
@@ -69,6 +70,13 @@
       <arg name="entry" value="$(arg second_pilot_entry)"/>
     </include>
   </group>
+
+  <!-- The reactive pilot model flies aircraft 1 (only: aircraft 0 is yours). -->
+  <node if="$(eval second_pilot == 'pilot_model')" pkg="sorts" type="pilot_model" name="pilot_model" output="screen">
+    <rosparam param="aircraft_ids">[1]</rosparam>
+    <param name="runway" value="$(arg runway)"/>
+    <param name="profile" value="$(arg pilot_profile)"/>
+  </node>
 
   <node pkg="sorts" type="pilot_view" name="pilot_view">
     <param name="aircraft_id" value="0"/>

@@ -1,8 +1,12 @@
 """The self-play experiments and what reads them: `sorts experiments run | merge`,
-`sorts report`, `sorts replay` and `sorts demo`."""
+`sorts report`, `sorts replay`, `sorts demo`, and `sorts pilot pairs` (the
+reactive pilot model with traffic of its own kind)."""
 
+import json
 import os
 import sys
+
+import numpy as np
 
 from sorts.commands import arguments
 from sorts.commands.models import reference_files
@@ -96,8 +100,43 @@ def _cmd_demo(args):
     return 0 if all(code == 0 for code in codes.values()) else 1
 
 
+def _cmd_pilot_pairs(args):
+    from sorts.experiments import disturbance
+    from sorts.maps import airport as airport_model
+    from sorts.pilot import profiles
+
+    airport = airport_model.load(args.airport)
+    results = {}
+    for name in args.profiles:
+        profile = profiles.get(name, args.profiles_file)
+        r = disturbance.pair_trials(airport, profile, args.pairs, args.seed, args.runway)
+        closest = np.array(r.pop("closest_m"))
+        r["closest_m_median"] = float(np.median(closest)) if len(closest) else None
+        results[name] = r
+        if not args.json:
+            print("%-8s %d pairs: both landed %d, loss of separation %d, timeout %d, other %d; closest approach "
+                  "median %.0f m; %d go-arounds" % (name, r["pairs"], r["both_landed"], r["loss_of_separation"],
+                                                   r["timeout"], r["other"], r["closest_m_median"], r["go_arounds"]),
+                  flush=True)
+    if args.json:
+        print(json.dumps(results, indent=2, sort_keys=True))
+    return 0
+
+
 def add_commands(sub):
-    """`sorts experiments run | merge`, `sorts report`, `sorts replay`, `sorts demo`."""
+    """`sorts experiments run | merge`, `sorts report`, `sorts replay`, `sorts demo`, `sorts pilot pairs`."""
+    pilot_sub = arguments.command_group(sub, "pilot", "the reactive pilot model")
+    pairs = pilot_sub.add_parser("pairs", help="two pilot-model aircraft from one sector of the ring, N times: "
+                                               "how often both land, lose separation or time out")
+    pairs.add_argument("--profiles", nargs="+", default=["careful", "average", "hurried"], help="profiles to fly")
+    pairs.add_argument("--pairs", type=arguments.positive_int, default=60, help="pairs per profile (default 60)")
+    pairs.add_argument("--seed", type=int, default=0, help="spawns and pilots are drawn from it (default 0)")
+    pairs.add_argument("--runway", default="26", help="their runway (default 26)")
+    pairs.add_argument("--profiles-file", help="pilot profiles YAML (default config/pilot_profiles.yaml)")
+    pairs.add_argument("--airport", help="airport YAML (default config/airport.yaml)")
+    pairs.add_argument("--json", action="store_true", help="print one JSON object")
+    pairs.set_defaults(func=_cmd_pilot_pairs)
+
     rep = sub.add_parser("replay", help="re-draw a run from its LCM event log")
     rep.add_argument("log", help="LCM log file written by the event_logger node")
     rep.add_argument("--out", help="PNG of the tracks (default: LOG with .png)")

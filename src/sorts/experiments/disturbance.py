@@ -12,6 +12,8 @@ go-arounds caused (go-arounds in the episode less those alone).
 
 import dataclasses
 
+import numpy as np
+
 from sorts.experiments import episode
 from sorts.pilot.reactive import ReactivePilot
 from sorts.sim import simulator
@@ -88,4 +90,47 @@ def disturbance(row, alone, go_arounds):
                extra_distance_m=(row["distance_m"] - alone.distance_m) if both else None,
                go_arounds=go_arounds, go_arounds_alone=alone.go_arounds,
                go_arounds_caused=max(go_arounds - alone.go_arounds, 0))
+    return out
+
+
+def pair_trials(airport, profile, pairs=60, seed=0, runway="26"):
+    """Two pilot-model aircraft of one profile from the same sector of the
+    ring: the second 0.5-3 km behind the first and up to 20 deg off its
+    bearing, both at pattern altitude + 150 m, both landing on `runway`.
+    Returns {"pairs", "both_landed", "loss_of_separation", "timeout",
+    "other", "closest_m": [per pair], "go_arounds": total}: how the pilot
+    model manages traffic of its own kind, which the random ring spawns of
+    self-play bring only now and then."""
+    out = {"pairs": pairs, "both_landed": 0, "loss_of_separation": 0, "timeout": 0, "other": 0, "closest_m": [],
+           "go_arounds": 0}
+    centre = np.asarray(airport.reference_point, dtype=float)
+    ring = airport.spawn_ring_radius
+    for k in range(pairs):
+        rng = np.random.default_rng([seed, k])
+        bearing = float(rng.uniform(-np.pi, np.pi))
+        specs = []
+        for ident, (radius, off) in enumerate(((ring - 1000.0, 0.0),
+                                               (ring - 1000.0 + rng.uniform(500.0, 3000.0),
+                                                np.radians(rng.uniform(-20.0, 20.0))))):
+            b = bearing + off
+            radius = min(radius, airport.boundary_radius - 500.0)
+            p = centre + radius * np.array([np.cos(b), np.sin(b)])
+            specs.append(episode.AircraftSpec(ident, episode.HUMAN, (float(p[0]), float(p[1]),
+                                                                     airport.pattern_altitude_msl() + 150.0),
+                                              float(np.arctan2(-np.sin(b), -np.cos(b))), 80 * episode.KT, runway,
+                                              episode.sector_name(airport, b)))
+        pilots = {s.id: ReactivePilot(airport, s.id, runway, profile, 1000 * k + seed, {"position": s.position})
+                  for s in specs}
+        flights, judge = fly_pilots(airport, episode.Scenario("pair_%d" % k, specs), pilots)
+        outcomes = [f.outcome for f in flights.values()]
+        if all(o == "success" for o in outcomes):
+            out["both_landed"] += 1
+        elif "loss_of_separation" in outcomes:
+            out["loss_of_separation"] += 1
+        elif "timeout" in outcomes:
+            out["timeout"] += 1
+        else:
+            out["other"] += 1
+        out["closest_m"].append(min(r["closest_approach_m"] for r in judge.human_rows()))
+        out["go_arounds"] += sum(f.go_arounds for f in flights.values())
     return out

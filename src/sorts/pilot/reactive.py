@@ -15,24 +15,26 @@ of that time), and it acts on it as AC 90-66C, AIM 4-3-3 and FAR 91.113
 ask (numbers in the profile, config/pilot_profiles.yaml):
 
 * **Sequencing.** The aircraft ahead is the one nearer to touchdown along
-  the pattern (distance along the airport's standard circuit to the
-  threshold plus the distance to it; every aircraft near the field is
-  assumed to be landing). On downwind it extends the downwind until it is
-  ``preferred_spacing_m`` behind (up to ``max_extension_m``) and flies one
+  the airport's standard circuit (``StandardCircuit``; every aircraft near
+  the field is assumed to be landing). Behind traffic going its way it flies
+  no faster than that traffic. On downwind it extends the downwind until it
+  is ``preferred_spacing_m`` behind (up to ``max_extension_m``) and flies one
   360 away from the runway (to the right in left traffic) when it is closer
-  than ``orbit_spacing_m``.
-* **Going around.** On short final (``short_final_m``) with the runway
-  occupied, on final closer than ``go_around_spacing_m`` behind the aircraft
-  ahead, or when the approach ends without a landing (not stabilised): it
-  climbs straight ahead to pattern altitude, turns crosswind and flies the
-  pattern again.
-* **Right of way.** Traffic predicted (straight on) to come closer than
-  ``conflict_distance_m`` within ``lookahead_s`` and 150 m vertically: it
-  gives way by turning 45 degrees right when the other has the right of way
-  (converging from the right, head-on: both turn right, or being overtaken
-  by it) and holds that course while the conflict lasts (at least 15 s),
-  then rejoins its route. Closer than half that within 20 s it turns away
-  whoever has the right of way.
+  than ``orbit_spacing_m``; so it does on a long final (a straight-in, more
+  than 2 km out).
+* **Going around.** Within ``short_final_m`` with the runway occupied,
+  within 2 km closer than ``go_around_spacing_m`` behind an aircraft on
+  final, or when the approach ends without a landing (not stabilised): it
+  sidesteps away from the pattern, climbs to pattern altitude parallel to
+  the runway, turns crosswind past its end and flies the pattern again.
+* **Right of way.** Traffic predicted (straight on, from the picture it saw)
+  to come closer than ``conflict_distance_m`` within ``lookahead_s`` and
+  150 m vertically is given way to when it has the right of way (converging
+  from the right; head-on, both turn right; in the pattern while this one
+  enters ahead of it), by the smallest turn that clears it, held until the
+  other is behind and diverging (at least 15 s). Closer than 0.6 of that
+  within 30 s it turns away whoever has the right of way. Traffic ahead
+  going its way is followed, not given way to.
 
 ``compliance`` is the share of spacing and right-of-way encounters it acts
 on (one seeded draw per encounter); going around for an occupied runway and
@@ -50,7 +52,8 @@ import numpy as np
 from sorts.traffic import pattern_routes, pilot_model
 from sorts.traffic.pilot_model import G, Leg, Route, RouteGuidance
 
-GIVE_WAY_TURN = math.radians(45.0)
+IMMINENT_SHARE, IMMINENT_S = 0.6, 30.0   # closer than this share of conflict_distance_m this soon: turn away anyway
+SHORT_FINAL_ZONE_M = 2000.0         # within this of the threshold spacing on final is a go-around, beyond it a 360
 GIVE_WAY_MIN_S = 15.0
 TRAIL_M = 3000.0                    # traffic ahead the same way this close is followed at its speed
 SIDESTEP_M = 600.0                  # a go-around's offset from the centreline: beyond the 500 m separation
@@ -99,28 +102,40 @@ class Traffic:
 
 class StandardCircuit:
     """Distance to touchdown along a runway's standard left-traffic circuit
-    (upwind, crosswind, downwind, base, final; AC 90-66C, the airport's
-    pattern numbers), plus the distance to the circuit: how a pilot judges
-    who is ahead of whom."""
+    (upwind from the threshold, crosswind, downwind, base, final; AC 90-66C,
+    the airport's pattern numbers) from the closest point of the circuit,
+    plus the distance to it: how a pilot judges who is ahead of whom. An
+    aircraft over the runway or climbing out past it is on the upwind, with
+    the whole circuit to go."""
 
     def __init__(self, airport, frame):
         pat = airport.pattern
         L, D, B = frame.length, pat.downwind_offset, pat.base_extension
         self.frame = frame
-        self.points = np.array([(L + 600.0, 0.0), (L + 600.0, D), (-B, D), (-B, 0.0), (0.0, 0.0)])
+        self.points = np.array([(0.0, 0.0), (L + 600.0, 0.0), (L + 600.0, D), (-B, D), (-B, 0.0), (0.0, 0.0)])
         seg = np.diff(self.points, axis=0)
         self.lengths = np.hypot(seg[:, 0], seg[:, 1])
         self.after = np.concatenate([np.cumsum(self.lengths[::-1])[::-1][1:], [0.0]])
 
     def to_go(self, x, y):
         uv = np.array(self.frame.from_map(x, y))
-        best = math.inf
+        best = None
         for i in range(len(self.lengths)):
             a, d = self.points[i], self.points[i + 1] - self.points[i]
             s = float(np.clip(np.dot(uv - a, d) / self.lengths[i] ** 2, 0.0, 1.0))
             off = float(np.linalg.norm(a + s * d - uv))
-            best = min(best, off + (1.0 - s) * self.lengths[i] + self.after[i])
-        return best
+            to_go = off + (1.0 - s) * self.lengths[i] + self.after[i]
+            # The closest leg; where two are as close (a corner), the one nearer to touchdown.
+            if best is None or off < best[0] - 1e-6 or (abs(off - best[0]) <= 1e-6 and to_go < best[1]):
+                best = (off, to_go)
+        return best[1]
+
+    def on_final(self, x, y, course):
+        """Is an aircraft at (x, y) flying `course` on this runway's final
+        (the approach side of the threshold, within 300 m of the centreline
+        and 45 deg of the landing heading)?"""
+        u, v = self.frame.from_map(x, y)
+        return u < 0.0 and abs(v) < 300.0 and abs(_wrap(course - self.frame.heading)) < math.radians(45.0)
 
 
 class ReactivePilot:
@@ -254,11 +269,16 @@ class ReactivePilot:
         on_approach = phase in ("base", "final")
         if on_approach and -u <= p.short_final_m and occupied:
             return self._go_around(t, x, y, z, "the runway is occupied by aircraft %d" % occupied[0].id)
-        if phase == "final" and nearest is not None and gap < p.go_around_spacing_m and nearest[0] < 3000.0:
+        if phase == "final" and nearest is not None and gap < p.go_around_spacing_m and -u < SHORT_FINAL_ZONE_M \
+                and self.circuit.on_final(nearest[1].x, nearest[1].y, math.atan2(nearest[1].vy, nearest[1].vx)):
             return self._go_around(t, x, y, z, "%.0f m behind aircraft %d on final" % (gap, nearest[1].id))
         if done:
             return self._go_around(t, x, y, z, "not stabilised: the approach ended without a landing")
 
+        # Farther out on a long final (a straight-in) too close behind: a 360 to make room.
+        if phase == "final" and nearest is not None and -u >= SHORT_FINAL_ZONE_M and gap < p.orbit_spacing_m \
+                and not self.orbited and self._acts(nearest[1].id, "orbit"):
+            self._orbit(t, x, y, z, "%.0f m behind aircraft %d on a long final" % (gap, nearest[1].id), "a 360 on final")
         # Spacing on downwind.
         if phase == "downwind" and nearest is not None:
             other = nearest[1].id
@@ -304,12 +324,12 @@ class ReactivePilot:
                 Leg("crosswind", self.frame.to_map(upwind, p.downwind_offset), alt, p.pattern_speed)]
         self._reroute(x, y, z, legs + self.builder.pattern_legs(L))
 
-    def _orbit(self, t, x, y, z, why):
+    def _orbit(self, t, x, y, z, why, what="a 360 on downwind"):
         g = self.guidance
         self.orbited = True
         orbit = Leg("orbit", None, g.leg.altitude, self.params.pattern_speed, orbit=-1)
         self._reroute(x, y, z, [orbit] + list(g.legs[g.index:]))
-        self._event(t, "orbit", "a 360 on downwind: " + why)
+        self._event(t, "orbit", "%s: %s" % (what, why))
 
     def _extend(self, t, x, y, z, why):
         g = self.guidance
@@ -340,7 +360,7 @@ class ReactivePilot:
             d, t_cpa = _closest(r, other_v - own_v, p.lookahead_s)
             if d >= p.conflict_distance_m:
                 continue
-            imminent = d < 0.5 * p.conflict_distance_m and t_cpa < 20.0
+            imminent = d < IMMINENT_SHARE * p.conflict_distance_m and t_cpa < IMMINENT_S
             # Entering behind one in the pattern, it follows it (the sequencing spaces them).
             yields = self._entering() and self._in_pattern(s) and \
                 self.circuit.to_go(s.x, s.y) > self.circuit.to_go(x, y)
@@ -361,7 +381,8 @@ class ReactivePilot:
                 else:
                     d_now, _ = _closest(r, other_v - speed * _unit(want), p.lookahead_s)
                     if d_now < p.conflict_distance_m:   # the other manoeuvred: choose again from the first course
-                        want = self._escape(base_course, speed, r, other_v, d_now < 0.5 * p.conflict_distance_m)
+                        want = self._escape(base_course, speed, r, other_v,
+                                            d_now < IMMINENT_SHARE * p.conflict_distance_m)
                         self.give_way = (other, base_course, want, until)
         if self.give_way is None and worst is not None:
             d, s, r, other_v, imminent = worst

@@ -43,3 +43,43 @@ def test_resume_with_other_arguments_is_refused(tmp_path):
     results.ResultStore(str(tmp_path), CONFIG).add_episode(rows(0, ["success"]))
     with pytest.raises(ValueError, match="other arguments"):
         results.ResultStore(str(tmp_path), dict(CONFIG, agents=3))
+
+
+def human_rows(episode, outcomes):
+    return [{"episode": episode, "seed": 10 + episode, "scenario": "s", "planner": "sorts", "agents": 2,
+             "aircraft": 2 + i, "profile": "average", "runway": "26", "entry": "S", "route": "entry_45",
+             "outcome": o, "detail": "", "time_s": 400.0, "distance_m": 18000.0, "closest_approach_m": 900.0,
+             "alone_outcome": "success", "alone_time_s": 380.0, "alone_distance_m": 17000.0,
+             "delay_s": 20.0 if o == "success" else None, "extra_distance_m": 1000.0 if o == "success" else None,
+             "go_arounds": 1, "go_arounds_alone": 0, "go_arounds_caused": 1}
+            for i, o in enumerate(outcomes)]
+
+
+def test_pilot_model_rows_are_kept_with_their_episodes_and_summarised(tmp_path):
+    config = dict(CONFIG, humans=2, human_profile="average")
+    store = results.ResultStore(str(tmp_path), config)
+    store.add_episode(rows(0, ["success", "success"]), human_rows(0, ["success", "timeout"]))
+    # A stop after an episode's pilot rows were written but before the episode was: they are dropped.
+    with open(tmp_path / "humans.csv", "a") as f:
+        f.write("1,11,s,sorts,2,2,average,26,S,entry_45,success,,1,1,1,success,1,1,0,0,0,0,0\n")
+    again = results.ResultStore(str(tmp_path), config)
+    assert again.done_episodes() == [0] and [r["episode"] for r in again.human_rows] == [0, 0]
+    with open(tmp_path / "humans.csv") as f:
+        assert len(f.read().splitlines()) == 3              # header and episode 0's two rows
+    m = again.metrics()["humans"]
+    assert m["aircraft"] == 2 and m["success_rate"]["count"] == 1 and m["timeout_rate"]["count"] == 1
+    assert m["delay_s"]["median"] == 20.0 and m["go_arounds_caused"]["total"] == 2
+    # A folder of a run without pilot models resumes only as one (humans defaults to 0).
+    plain = tmp_path / "plain"
+    results.ResultStore(str(plain), CONFIG)
+    with pytest.raises(ValueError, match="other arguments"):
+        results.ResultStore(str(plain), dict(CONFIG, humans=1))
+    results.ResultStore(str(plain), dict(CONFIG, humans=0, human_profile="average"))
+
+
+def test_a_humans_csv_of_another_version_is_refused(tmp_path):
+    store = results.ResultStore(str(tmp_path), CONFIG)
+    store.add_episode(rows(0, ["success", "success"]))
+    (tmp_path / "humans.csv").write_text("episode,aircraft\n0,2\n")
+    with pytest.raises(ValueError, match="humans.csv: columns"):
+        results.ResultStore(str(tmp_path), CONFIG)
