@@ -3,6 +3,6 @@ from setuptools import setup
 from catkin_pkg.python_setup import generate_distutils_setup
 
 PACKAGES = ["sorts", "sorts.commands", "sorts.experiments", "sorts.intent", "sorts.maps", "sorts.pilot", "sorts.sim",
-            "sorts.teleop", "sorts.traffic", "sorts.viz"]
+            "sorts.study", "sorts.teleop", "sorts.traffic", "sorts.viz"]
 
 setup(**generate_distutils_setup(packages=PACKAGES, package_dir={"": "src"}))

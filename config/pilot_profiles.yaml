@@ -15,8 +15,8 @@
 #   conflict_distance_m    traffic predicted closer than this (horizontally, within the next
 #                          lookahead_s, within 150 m vertically) is a conflict to give way in
 #   lookahead_s            how far ahead conflicts are predicted (straight on)
-#   compliance             share of spacing and right-of-way encounters it acts on (drawn per
-#                          encounter, seeded); going around for an occupied runway and turning
+#   compliance             share of spacing and right-of-way encounters it acts on (drawn once per
+#                          other aircraft and kind of manoeuvre, seeded); going around for an occupied runway and turning
 #                          away from an imminent collision are always done
 profiles:
   careful:

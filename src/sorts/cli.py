@@ -21,15 +21,17 @@
     sorts intent train [--config YAML] [--out DIR] [--export PT] [--restart]
     sorts intent eval --tracks DIR [--checkpoint PT] [--predictor NAME] [--json]
     sorts intent bench [--batch B ...] [--aircraft A ...]
+    sorts study analyze DIR [--out DIR]
+    sorts study synthesize --out DIR [--participants N] [--seed S]
 """
 
 import argparse
 import sys
 
-from sorts.commands import data, experiments, intent, maps, models
+from sorts.commands import data, experiments, intent, maps, models, study
 
 # Each module adds its own sub-commands; the order is the order of `sorts --help`.
-COMMAND_MODULES = (models, maps, experiments, data, intent)
+COMMAND_MODULES = (models, maps, experiments, data, intent, study)
 
 
 def build_parser():

@@ -18,12 +18,13 @@ ALLOWED = {
     "traffic": set(),
     "teleop": {"sim"},
     "pilot": {"traffic", "maps"},
+    "study": set(),
     "maps": {"traffic"},
     "sim": {"maps", "traffic"},
     "intent": {"maps", "traffic"},
     "viz": {"sim", "maps", "traffic"},
     "experiments": {"viz", "sim", "intent", "maps", "traffic", "pilot"},
-    "commands": {"experiments", "viz", "sim", "intent", "maps", "traffic", "pilot"},
+    "commands": {"experiments", "viz", "sim", "intent", "maps", "traffic", "pilot", "study"},
 }
 FACE_MODULES = {"__init__.py", "cli.py", "paths.py"}
 

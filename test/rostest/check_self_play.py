@@ -65,7 +65,7 @@ class SelfPlay(unittest.TestCase):
                     self.assertTrue(math.isfinite(float(r["delay_s"])), r)   # landed both times: a delay
                     self.assertGreaterEqual(int(r["go_arounds_caused"]), 0, r)
             with open(os.path.join(out, "metrics.json")) as f:
-                self.assertEqual(json.load(f)["humans"]["aircraft"], episodes * humans)
+                self.assertEqual(json.load(f)["pilots"]["aircraft"], episodes * humans)
         if expect == "sequenced":
             occupancy = float(rospy.get_param("/airport/runway_use/occupancy_s"))
             for e in range(episodes):

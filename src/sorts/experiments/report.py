@@ -34,7 +34,7 @@ def load(dirs):
                 found.append(m)
     if not found:
         raise FileNotFoundError("no metrics.json in %s" % ", ".join(dirs))
-    return sorted(found, key=lambda m: (m["agents"], m["planner"]))
+    return sorted(found, key=lambda m: (m.get("humans", 0), m["agents"], m["planner"]))
 
 
 def _pct(entry):
@@ -173,6 +173,32 @@ def bars(results, png):
     plt.close(fig)
 
 
+PILOT_COLUMNS = ("agents", "pilots", "algorithm", "episodes", "success %", "LS %", "pilots landed %", "pilots LS %",
+                 "pilots timeout %", "pilot delay s (median / p90)", "pilot extra distance km (median)",
+                 "go-arounds caused per pilot")
+
+
+def pilots_table(results):
+    """Folders run with reactive pilot-model aircraft (self_play humans:=K):
+    the autonomous aircraft's success and LS, how the pilots fared, and how
+    much they were disturbed against flying alone; None when there are none."""
+    rows = [m for m in results if m.get("humans") and m.get("pilots")]
+    if not rows:
+        return None
+    lines = [_row(PILOT_COLUMNS), _row(["---"] * len(PILOT_COLUMNS))]
+    for m in rows:
+        h = m["pilots"]
+        delay, extra = h.get("delay_s") or {}, h.get("extra_distance_m") or {}
+        per = h.get("go_arounds_caused", {}).get("per_aircraft")
+        lines.append(_row(
+            ["%d" % m["agents"], "%d" % m["humans"], m["planner"], "%d" % m["episodes"], _pct(m["success_rate"]),
+             _pct(m["los_rate"]), _pct(h.get("success_rate")), _pct(h.get("los_rate")), _pct(h.get("timeout_rate")),
+             "n/a" if delay.get("median") is None else "%.0f / %.0f" % (delay["median"], delay["p90"]),
+             "n/a" if extra.get("median") is None else "%.2f" % (extra["median"] / 1000.0),
+             "n/a" if per is None else "%.2f" % per]))
+    return "\n".join(lines)
+
+
 def json_path(out_md):
     """Where write() puts the figures as JSON: beside the markdown, .json."""
     return os.path.splitext(out_md)[0] + ".json"
@@ -195,6 +221,12 @@ def write(dirs, out_md, real=None):
     reference = pattern_conformance.reference_row(model, arrivals, per_track=True) if arrivals else None
     text = ("# Self-play results\n\n" + table(results, reference) + "\n\n"
             + "\n".join(notes(results, reference, real)) + "\n")
+    pilots = pilots_table(results)
+    if pilots is not None:
+        text += ("\n## Pilots in the loop\n\n" + pilots + "\n\nPilots: reactive pilot-model aircraft flying with the "
+                 "autonomous ones (success and LS are the autonomous aircraft's). Delay and extra distance: against "
+                 "the same pilot flying the same scenario alone, for pilots that landed both times; go-arounds "
+                 "caused: with traffic less alone.\n")
     os.makedirs(os.path.dirname(os.path.abspath(out_md)), exist_ok=True)
     with open(out_md, "w") as f:
         f.write(text)

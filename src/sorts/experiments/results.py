@@ -147,7 +147,7 @@ class ResultStore:
         out["episodes"] = len(episodes)
         out.update(metrics.aggregate(self.rows))
         if self.human_rows or self.config.get("humans"):
-            out["humans"] = metrics.aggregate_humans(self.human_rows)
+            out["pilots"] = metrics.aggregate_humans(self.human_rows)
         path = os.path.join(self.folder, "metrics.json")
         tmp = path + ".tmp"
         with open(tmp, "w") as f:

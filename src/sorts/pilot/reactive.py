@@ -37,7 +37,7 @@ ask (numbers in the profile, config/pilot_profiles.yaml):
   going its way is followed, not given way to.
 
 ``compliance`` is the share of spacing and right-of-way encounters it acts
-on (one seeded draw per encounter); going around for an occupied runway and
+on (one seeded draw per other aircraft and kind of manoeuvre); going around for an occupied runway and
 turning from an imminent collision are always done. Everything is
 deterministic for a seed: the same picture sequence gives the same
 commands.
@@ -54,11 +54,11 @@ from sorts.traffic.pilot_model import G, Leg, Route, RouteGuidance
 
 IMMINENT_SHARE, IMMINENT_S = 0.6, 30.0   # closer than this share of conflict_distance_m this soon: turn away anyway
 SHORT_FINAL_ZONE_M = 2000.0         # within this of the threshold spacing on final is a go-around, beyond it a 360
-GIVE_WAY_MIN_S = 15.0
+GIVE_WAY_MIN_S = 15.0              # a give-way course is held at least this long
 TRAIL_M = 3000.0                    # traffic ahead the same way this close is followed at its speed
 SIDESTEP_M = 600.0                  # a go-around's offset from the centreline: beyond the 500 m separation
-VERTICAL_BAND_M = 150.0
-EXTENSION_STEP_M = 300.0
+VERTICAL_BAND_M = 150.0             # traffic farther above or below is no conflict
+EXTENSION_STEP_M = 300.0            # a downwind extension, one step at a time
 MIN_BASE_EXTENSION_M = 1000.0      # 1/4 statute mile of stabilised final (AC 90-66C) + the turn onto it
 ENTERING_PHASES = {"en_route", "entry", "crossing", "teardrop"}
 SEQUENCE_RADIUS_M = 8000.0          # traffic this close to the field is in the landing sequence
@@ -166,6 +166,8 @@ class ReactivePilot:
                                           base_extension=max(drawn.base_extension, MIN_BASE_EXTENSION_M))
         self.builder = pattern_routes.ArrivalBuilder(airport, self.frame, self.params, route_rng)
         x, y, z = (float(v) for v in start["position"])
+        if not all(math.isfinite(v) for v in (x, y, z)):
+            raise ValueError("pilot model for aircraft %d: its start %s is not finite" % (aircraft_id, (x, y, z)))
         weights = pattern_routes.arrival_route_weights(self.frame.sector(x, y))
         names = sorted(weights)
         drawn_route = names[int(route_rng.choice(len(names), p=[weights[n] for n in names]))]

@@ -85,3 +85,25 @@ def test_a_bad_real_folder_is_an_error_message_not_a_traceback(tmp_path, run, ca
     err = capsys.readouterr().err
     assert err.startswith("sorts: error: real tracks: ") and message in err and "Traceback" not in err
     assert not out.exists()
+
+
+def test_report_adds_the_pilots_table_for_runs_with_pilot_models(tmp_path, run):
+    from sorts.experiments import results
+    from test_results import human_rows, rows
+
+    config = {"agents": 1, "planner": "sorts", "seed": 1, "scenario": "", "separation_m": 500.0, "runway": "26",
+              "compass": False, "max_episode_s": 1200.0, "episodes": 2, "humans": 2, "human_profile": "average"}
+    store = results.ResultStore(str(run / "sorts_1_humans"), config)
+    store.add_episode(rows(0, ["success"]), human_rows(0, ["success", "success"]))
+    store.add_episode(rows(1, ["success"]), human_rows(1, ["success", "loss_of_separation"]))
+    store.metrics()
+    out = tmp_path / "report.md"
+    assert cli.main(["report", str(run), "--out", str(out)]) == 0
+    text = out.read_text()
+    pilots = text[text.index("## Pilots in the loop"):]
+    row = [c.strip() for c in pilots.splitlines()[4].strip().strip("|").split("|")]
+    assert row[:4] == ["1", "2", "sorts", "2"]
+    assert row[6].startswith("75.0 [") and row[7].startswith("25.0 [")      # 3 of 4 pilots landed, 1 lost it
+    assert row[9] == "20 / 20" and row[10] == "1.00" and row[11] == "1.00"
+    # The run without pilot models has no row there.
+    assert pilots.count("| sorts |") == 1

@@ -66,7 +66,7 @@ def test_pilot_model_rows_are_kept_with_their_episodes_and_summarised(tmp_path):
     assert again.done_episodes() == [0] and [r["episode"] for r in again.human_rows] == [0, 0]
     with open(tmp_path / "humans.csv") as f:
         assert len(f.read().splitlines()) == 3              # header and episode 0's two rows
-    m = again.metrics()["humans"]
+    m = again.metrics()["pilots"]
     assert m["aircraft"] == 2 and m["success_rate"]["count"] == 1 and m["timeout_rate"]["count"] == 1
     assert m["delay_s"]["median"] == 20.0 and m["go_arounds_caused"]["total"] == 2
     # A folder of a run without pilot models resumes only as one (humans defaults to 0).

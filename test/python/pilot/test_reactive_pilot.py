@@ -179,3 +179,8 @@ def test_a_bad_runway_or_route_is_refused(kbtp, average):
         ReactivePilot(kbtp, 0, "99", average, 1, {"position": (0.0, -8000.0, 700.0)})
     with pytest.raises(ValueError, match="unknown route 'loop'"):
         ReactivePilot(kbtp, 0, "26", average, 1, {"position": (0.0, -8000.0, 700.0)}, route_type="loop")
+
+
+def test_a_non_finite_start_is_refused(kbtp, average):
+    with pytest.raises(ValueError, match="not finite"):
+        ReactivePilot(kbtp, 3, "26", average, 1, {"position": (float("nan"), -8000.0, 700.0)})
