@@ -63,7 +63,11 @@ class ResultStore:
                 if reader.fieldnames != COLUMNS:
                     raise ValueError("%s: columns %s are not this version's %s; use another out folder"
                                      % (self.csv_path, reader.fieldnames, COLUMNS))
-                self.rows = [_parse(r) for r in reader]
+                try:
+                    self.rows = [_parse(r) for r in reader]
+                except ValueError as e:
+                    raise ValueError("%s, row %d: %s (an edited or truncated results file; use another out folder "
+                                     "or mend the row)" % (self.csv_path, reader.line_num, e)) from None
             self._check_config()
         else:
             with open(self.csv_path, "w", newline="") as f:

@@ -83,3 +83,13 @@ def test_a_humans_csv_of_another_version_is_refused(tmp_path):
     (tmp_path / "humans.csv").write_text("episode,aircraft\n0,2\n")
     with pytest.raises(ValueError, match="humans.csv: columns"):
         results.ResultStore(str(tmp_path), CONFIG)
+
+
+def test_a_mangled_episodes_csv_is_named_with_its_row(tmp_path):
+    store = results.ResultStore(str(tmp_path), CONFIG)
+    store.add_episode(rows(0, ["success", "success"]))
+    text = (tmp_path / "episodes.csv").read_text().splitlines()
+    text[2] = text[2].replace(",300.0,", ",three hundred,", 1)
+    (tmp_path / "episodes.csv").write_text("\n".join(text) + "\n")
+    with pytest.raises(ValueError, match=r"episodes.csv, row 3: .*three hundred"):
+        results.ResultStore(str(tmp_path), CONFIG)
