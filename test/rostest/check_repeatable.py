@@ -2,9 +2,11 @@
 """rostest node: lockstep self-play repeats exactly. self_play.launch (beside
 it) flies the same scenario as episodes 0 and 1 with the same planner and
 intent-service processes; while episode 1 flies, CPU-burning processes load
-every core. Both episodes must give the same tracks CSV and the same outcome
-columns of episodes.csv: nothing may depend on wall-clock timing, machine
-load, or what the planners and the intent service did before.
+every core. Both episodes must give the same tracks CSV, the same outcome
+columns of episodes.csv and, for the scenario's pilot-model aircraft, the
+same rows of humans.csv: nothing may depend on wall-clock timing, machine
+load, or what the planners, the pilot model and the intent service did
+before.
 ~out: the run's folder; ~agents; ~timeout: wall seconds to wait."""
 import csv
 import json
@@ -67,6 +69,17 @@ class Repeatable(unittest.TestCase):
                 if column not in TIMING_COLUMNS | EPISODE_COLUMNS:
                     self.assertEqual(a[column], b[column], "aircraft %s: %s differs" % (a["aircraft"], column))
             self.assertEqual(a["intent_fallbacks"], "0", "an intent call fell back in lockstep: %s" % a)
+        pilots_path = os.path.join(out, "humans.csv")
+        if os.path.isfile(pilots_path):
+            with open(pilots_path, newline="") as f:
+                pilots = list(csv.DictReader(f))
+            p0 = [r for r in pilots if int(r["episode"]) == 0]
+            p1 = [r for r in pilots if int(r["episode"]) == 1]
+            self.assertTrue(p0 and len(p0) == len(p1), "pilot rows of both episodes")
+            for a, b in zip(p0, p1):
+                for column in a:
+                    if column not in EPISODE_COLUMNS:
+                        self.assertEqual(a[column], b[column], "pilot %s: %s differs" % (a["aircraft"], column))
         first, second = track_rows(out, 0), track_rows(out, 1)
         self.assertGreater(len(first), 100)
         self.assertEqual(len(first), len(second), "the tracks differ in length")

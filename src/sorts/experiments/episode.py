@@ -47,6 +47,7 @@ class AircraftSpec:
     entry: str = "E"                     # entry direction (selects the reference path)
     script_file: str = ""
     script_aircraft_id: int = 0
+    pilot_seed: int = None               # human aircraft flown by the pilot model: its pilot (None: the run's)
 
 
 @dataclasses.dataclass
@@ -133,7 +134,9 @@ def _resolve(path_text):
 
 def load_scenario(path):
     """A scenario YAML: {name, wind: [x, y, z], aircraft: [{id, role, position,
-    heading_deg, airspeed_kt, runway, entry, script_file, script_aircraft_id}]}.
+    heading_deg, airspeed_kt, runway, entry, script_file, script_aircraft_id,
+    pilot_seed}]} (pilot_seed: which pilot the pilot model flies a human
+    aircraft with; default: one per run seed, the same in every episode).
     Autonomous aircraft ids must be 0 .. M-1 (the planners' ids);
     `$(find sorts)` in a script_file means the package folder."""
     with open(path) as f:
@@ -152,7 +155,8 @@ def load_scenario(path):
                                     math.radians(float(a.get("heading_deg", 0.0))),
                                     float(a.get("airspeed_kt", 80.0)) * KT, str(a.get("runway", "26")),
                                     str(a.get("entry", "E")), _resolve(str(a.get("script_file", ""))),
-                                    int(a.get("script_aircraft_id", a["id"]))))
+                                    int(a.get("script_aircraft_id", a["id"])),
+                                    None if a.get("pilot_seed") is None else int(a["pilot_seed"])))
         except KeyError as e:
             raise ValueError("%s: missing or unknown %s" % (where, e)) from None
         except (TypeError, ValueError) as e:

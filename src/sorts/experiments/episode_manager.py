@@ -173,7 +173,7 @@ class EpisodeManager:
             rospy.set_param(ns + "/entry", spec.entry)
         for spec in sc.humans():
             rospy.set_param("%s/aircraft_%d" % (self.pilot_ns, spec.id), {
-                "runway": spec.runway, "profile": self.human_profile, "seed": episode.episode_seed(self.seed, index)})
+                "runway": spec.runway, "profile": self.human_profile, "seed": self.pilot_seed(spec, index)})
         self.go_arounds.clear()
         self.latencies.clear()
         self.fallbacks.clear()
@@ -250,6 +250,15 @@ class EpisodeManager:
                      planner=self.planner, agents=len(sc.autonomous()))
         return rows, humans, last_t, time.monotonic() - wall_start
 
+    def pilot_seed(self, spec, index):
+        """Which pilot flies a human aircraft: a random scenario's are new
+        pilots each episode (the episode's seed); a scenario file's are the
+        scenario's (`pilot_seed`, else one per run seed), so that a scenario
+        flies the same in every episode."""
+        if spec.pilot_seed is not None:
+            return spec.pilot_seed
+        return episode.episode_seed(self.seed, 0 if self.scenario_file else index)
+
     def human_rows(self, index, sc, judge):
         """The pilot-model aircraft's rows: how each fared, and how it would
         have flown alone (the same pilot, spawn and wind)."""
@@ -260,12 +269,11 @@ class EpisodeManager:
             return []
         if self.library is None:
             self.library = primitives.load_library(None)
-        seed = episode.episode_seed(self.seed, index)
         out = []
         for row in judge.human_rows():
             spec = judge.specs[row["aircraft"]]
-            alone = disturbance.fly_alone(self.airport, spec, self.profiles[self.human_profile], seed, sc.wind,
-                                          self.library, self.max_episode)
+            alone = disturbance.fly_alone(self.airport, spec, self.profiles[self.human_profile],
+                                          self.pilot_seed(spec, index), sc.wind, self.library, self.max_episode)
             r = disturbance.disturbance(row, alone, self.go_arounds[spec.id])
             r.update(profile=self.human_profile, route=alone.route_type)
             out.append(r)
