@@ -32,12 +32,13 @@ class PilotFlight:
     route_type: str        # how it entered the pattern
 
 
-def fly_pilots(airport, scenario, pilots, library=None, max_time=1200.0, dt=0.05, separation=500.0):
+def fly_pilots(airport, scenario, pilots, max_time=1200.0, dt=0.05, separation=500.0):
     """Fly a scenario whose judged aircraft are all pilot-model aircraft
     (``pilots``: {id: ReactivePilot}) in the simulator core, a picture and an
     answer every second, judged like an episode. Returns ({id: PilotFlight},
     the judge)."""
-    sim = simulator.Simulator(library, airport, dt=dt, wind=Wind(steady=list(scenario.wind)))
+    # Set-points only: the simulator core needs no primitive library.
+    sim = simulator.Simulator(None, airport, dt=dt, wind=Wind(steady=list(scenario.wind)))
     for spec in scenario.aircraft:
         sim.spawn(spec.id, spec.role, spec.position, spec.heading, spec.airspeed)
     judge = episode.EpisodeJudge(airport, scenario, separation, max_time)
@@ -69,12 +70,12 @@ def fly_pilots(airport, scenario, pilots, library=None, max_time=1200.0, dt=0.05
     return flights, judge
 
 
-def fly_alone(airport, spec, profile, seed, wind=(0.0, 0.0, 0.0), library=None, max_time=1200.0):
+def fly_alone(airport, spec, profile, seed, wind=(0.0, 0.0, 0.0), max_time=1200.0):
     """One pilot-model aircraft of an episode flown alone (a PilotFlight)."""
     alone = episode.Scenario("alone", [spec], tuple(wind))
     start = {"position": spec.position, "heading": spec.heading}
     pilot = ReactivePilot(airport, spec.id, spec.runway, profile, seed, start)
-    flights, _ = fly_pilots(airport, alone, {spec.id: pilot}, library, max_time)
+    flights, _ = fly_pilots(airport, alone, {spec.id: pilot}, max_time)
     return flights[spec.id]
 
 

@@ -289,15 +289,19 @@ class EpisodeJudge:
     def done(self):
         return all(not self.active(i) for i in self.runway)
 
+    def _separation(self):
+        """metrics.separation_figures over every aircraft's track and roll-out
+        (a landed aircraft is still traffic)."""
+        whole = {i: np.array(self.tracks.get(i, []) + self.rollouts.get(i, []))
+                 for i in set(self.tracks) | set(self.rollouts)}
+        return metrics.separation_figures({i: (v[:, 0], v[:, 1:4]) for i, v in whole.items() if len(v)},
+                                          self.separation)
+
     def rows(self, references=None, latencies=None, fallbacks=None):
         """One result row per autonomous aircraft (see metrics.aggregate).
         references: {id: (M, 3) reference path}; latencies: {id: [ms, ...]}."""
         tracks = {i: (np.array(v)[:, 0], np.array(v)[:, 1:4]) for i, v in self.tracks.items() if v}
-        # Separation counts the roll-outs too: a landed aircraft is still traffic.
-        whole = {i: np.array(self.tracks.get(i, []) + self.rollouts.get(i, []))
-                 for i in set(self.tracks) | set(self.rollouts)}
-        sep = metrics.separation_figures({i: (v[:, 0], v[:, 1:4]) for i, v in whole.items() if len(v)},
-                                         self.separation)
+        sep = self._separation()
         out = []
         for ident in sorted(a.id for a in self.scenario.autonomous()):
             outcome, t_end, detail = self.outcome.get(ident, ("timeout", None, "episode stopped"))
@@ -321,10 +325,7 @@ class EpisodeJudge:
     def human_rows(self):
         """One row per human aircraft: outcome, detail, time to it [s], the
         horizontal distance it flew to it [m] and its closest approach [m]."""
-        whole = {i: np.array(self.tracks.get(i, []) + self.rollouts.get(i, []))
-                 for i in set(self.tracks) | set(self.rollouts)}
-        sep = metrics.separation_figures({i: (v[:, 0], v[:, 1:4]) for i, v in whole.items() if len(v)},
-                                         self.separation)
+        sep = self._separation()
         out = []
         for spec in self.scenario.humans():
             outcome, t_end, detail = self.outcome.get(spec.id, ("timeout", None, "episode stopped"))

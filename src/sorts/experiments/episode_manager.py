@@ -92,7 +92,6 @@ class EpisodeManager:
         self.fallbacks = {}
         self.log = None
         self.go_arounds = collections.Counter()      # human aircraft id -> go-arounds this episode
-        self.library = None                          # primitive library, for the alone flights
         rospy.Subscriber("/traffic", Traffic, self.pictures.put, queue_size=1000)
         rospy.Subscriber("/sorts/events", Event, self.on_event, queue_size=1000)
         rospy.Subscriber("/planner_decision", PlannerDecision, self.on_decision, queue_size=100)
@@ -263,17 +262,12 @@ class EpisodeManager:
         """The pilot-model aircraft's rows: how each fared, and how it would
         have flown alone (the same pilot, spawn and wind)."""
         from sorts.experiments import disturbance
-        from sorts.maps import primitives
 
-        if not sc.humans():
-            return []
-        if self.library is None:
-            self.library = primitives.load_library(None)
         out = []
         for row in judge.human_rows():
             spec = judge.specs[row["aircraft"]]
             alone = disturbance.fly_alone(self.airport, spec, self.profiles[self.human_profile],
-                                          self.pilot_seed(spec, index), sc.wind, self.library, self.max_episode)
+                                          self.pilot_seed(spec, index), sc.wind, max_time=self.max_episode)
             r = disturbance.disturbance(row, alone, self.go_arounds[spec.id])
             r.update(profile=self.human_profile, route=alone.route_type)
             out.append(r)

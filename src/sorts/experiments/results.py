@@ -37,6 +37,25 @@ CONFIG_KEYS = {"agents": None, "planner": None, "seed": None, "scenario": None, 
                "humans": 0, "human_profile": "average"}
 
 
+def read_rows(path, columns, numeric, integer):
+    """The parsed rows of a results CSV with exactly these columns; a file of
+    another version or a mangled row is an error naming the file (and row)."""
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        if reader.fieldnames != columns:
+            raise ValueError("%s: columns %s are not this version's %s; use another out folder"
+                             % (path, reader.fieldnames, columns))
+        try:
+            return [_parse(r, numeric, integer) for r in reader]
+        except ValueError as e:
+            raise ValueError("%s, row %d: %s (an edited or truncated results file; use another out folder "
+                             "or mend the row)" % (path, reader.line_num, e)) from None
+
+
+def _csv_row(row, columns):
+    return {k: ("" if row.get(k) is None else row.get(k)) for k in columns}
+
+
 def _parse(row, numeric=NUMERIC, integer=INTEGER):
     out = dict(row)
     for key in numeric | integer:
@@ -58,16 +77,7 @@ class ResultStore:
         self.rows = []
         self.human_rows = []
         if os.path.isfile(self.csv_path):
-            with open(self.csv_path, newline="") as f:
-                reader = csv.DictReader(f)
-                if reader.fieldnames != COLUMNS:
-                    raise ValueError("%s: columns %s are not this version's %s; use another out folder"
-                                     % (self.csv_path, reader.fieldnames, COLUMNS))
-                try:
-                    self.rows = [_parse(r) for r in reader]
-                except ValueError as e:
-                    raise ValueError("%s, row %d: %s (an edited or truncated results file; use another out folder "
-                                     "or mend the row)" % (self.csv_path, reader.line_num, e)) from None
+            self.rows = read_rows(self.csv_path, COLUMNS, NUMERIC, INTEGER)
             self._check_config()
         else:
             with open(self.csv_path, "w", newline="") as f:
@@ -95,15 +105,7 @@ class ResultStore:
         that episode runs again."""
         if not os.path.isfile(self.humans_path):
             return
-        with open(self.humans_path, newline="") as f:
-            reader = csv.DictReader(f)
-            if reader.fieldnames != HUMAN_COLUMNS:
-                raise ValueError("%s: columns %s are not this version's %s; use another out folder"
-                                 % (self.humans_path, reader.fieldnames, HUMAN_COLUMNS))
-            try:
-                rows = [_parse(r, HUMAN_NUMERIC, HUMAN_INTEGER) for r in reader]
-            except ValueError as e:
-                raise ValueError("%s, row %d: %s" % (self.humans_path, reader.line_num, e)) from None
+        rows = read_rows(self.humans_path, HUMAN_COLUMNS, HUMAN_NUMERIC, HUMAN_INTEGER)
         done = set(self.done_episodes())
         self.human_rows = [r for r in rows if r["episode"] in done]
         if len(self.human_rows) != len(rows):
@@ -111,8 +113,7 @@ class ResultStore:
             with open(tmp, "w", newline="") as f:
                 writer = csv.DictWriter(f, HUMAN_COLUMNS)
                 writer.writeheader()
-                for r in self.human_rows:
-                    writer.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in HUMAN_COLUMNS})
+                writer.writerows(_csv_row(r, HUMAN_COLUMNS) for r in self.human_rows)
             os.replace(tmp, self.humans_path)
 
     def done_episodes(self):
@@ -131,15 +132,13 @@ class ResultStore:
                 writer = csv.DictWriter(f, HUMAN_COLUMNS)
                 if new:
                     writer.writeheader()
-                for r in human_rows:
-                    writer.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in HUMAN_COLUMNS})
+                writer.writerows(_csv_row(r, HUMAN_COLUMNS) for r in human_rows)
                 f.flush()
                 os.fsync(f.fileno())
             self.human_rows.extend(human_rows)
         with open(self.csv_path, "a", newline="") as f:
             writer = csv.DictWriter(f, COLUMNS)
-            for r in rows:
-                writer.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in COLUMNS})
+            writer.writerows(_csv_row(r, COLUMNS) for r in rows)
             f.flush()
             os.fsync(f.fileno())
         self.rows.extend(rows)

@@ -222,9 +222,8 @@ def merge(dirs, out):
             seen |= taken
             pilots = os.path.join(folder, "humans.csv")
             if os.path.isfile(pilots):
-                with open(pilots, newline="") as f:
-                    humans.extend(r for r in (results._parse(r, results.HUMAN_NUMERIC, results.HUMAN_INTEGER)
-                                              for r in csv.DictReader(f)) if r["episode"] in taken)
+                humans.extend(r for r in results.read_rows(pilots, results.HUMAN_COLUMNS, results.HUMAN_NUMERIC,
+                                                           results.HUMAN_INTEGER) if r["episode"] in taken)
             for name in os.listdir(os.path.join(folder, "episodes")):
                 match = EPISODE_FILE.match(name)
                 if match and int(match.group(1)) not in taken:

@@ -151,7 +151,7 @@ class ReactivePilot:
         if index < 0:
             raise ValueError("pilot model for aircraft %d: unknown runway %r (airport has %s)" % (
                 aircraft_id, runway, [r.name for r in airport.runways]))
-        self.airport, self.id, self.profile, self.runway = airport, int(aircraft_id), profile, runway
+        self.airport, self.id, self.profile = airport, int(aircraft_id), profile
         self.frame = pattern_routes.RunwayFrame(airport, index)
         self.circuit = StandardCircuit(airport, self.frame)
         seeds = np.random.SeedSequence([int(seed) & 0x7FFFFFFF, self.id]).spawn(3)
@@ -185,7 +185,6 @@ class ReactivePilot:
         self.orbited = False                     # one 360 per circuit
         self.give_way = None                     # (other id, course before, course, until t) while giving way
         self.complies = {}                       # (other id, kind) -> acts on it?
-        self.landed = False
         self.follow_speed = None                 # [m/s] slowed to the traffic it follows
 
     # ---- what it sees ---------------------------------------------------------------
@@ -220,7 +219,6 @@ class ReactivePilot:
         flying (on the runway, or not in the picture)."""
         own = next((s for s in picture if int(s["id"]) == self.id), None)
         if own is None or own.get("on_runway"):
-            self.landed = self.landed or bool(own is not None and own.get("on_runway"))
             return None
         self.history.append((t, [Traffic.from_state(s) for s in picture if int(s["id"]) != self.id],
                              Traffic.from_state(own)))
