@@ -193,6 +193,7 @@ install(PROGRAMS
   scripts/teleop_gamepad
   scripts/pilot_view
   scripts/pilot_model
+  scripts/user_study
   scripts/launch_message
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -230,4 +231,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/fly.test)
   add_rostest(test/rostest/fly_pilot_model.test)
   add_rostest(test/rostest/pilot_view_screenshot.test)
+  add_rostest(test/rostest/user_study.test)
 endif()

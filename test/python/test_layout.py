@@ -18,7 +18,7 @@ ALLOWED = {
     "traffic": set(),
     "teleop": {"sim"},
     "pilot": {"traffic", "maps"},
-    "study": set(),
+    "study": {"experiments", "viz", "sim", "pilot", "maps", "traffic"},
     "maps": {"traffic"},
     "sim": {"maps", "traffic"},
     "intent": {"maps", "traffic"},

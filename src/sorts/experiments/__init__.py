@@ -1,7 +1,8 @@
 """Self-play experiments: episodes, their judge, the sweep and its report.
 
 * ``episode``             scenarios (random or YAML) and the judge of an episode, without ROS
-* ``episode_manager``     the episode manager node: runs episodes in the flight simulator
+* ``sim_episode``         one episode in the flight simulator as a ROS client (self-play and the user study)
+* ``episode_manager``     the episode manager node: runs self-play episodes in the flight simulator
 * ``metrics``             the paper's self-play metrics, pure functions of tracks
 * ``pattern_conformance`` how a landing was flown: downwind, established final, altitude, crossings, distance to real pilots
 * ``results``             an experiment's output folder (episodes.csv, tracks, config.json)

@@ -182,8 +182,13 @@ def _course(state):
 class EpisodeJudge:
     """Decides outcomes picture by picture and keeps the tracks."""
 
-    def __init__(self, airport, scenario, separation=500.0, max_time=1200.0):
+    def __init__(self, airport, scenario, separation=500.0, max_time=1200.0, separation_ends_flight=True):
         self.airport = airport
+        # Self-play ends an aircraft's flight at a loss of separation (the
+        # paper's protocol); the user study lets both fly on, so that the
+        # seconds of lost separation (time_below_d_s) can be measured.
+        self.separation_ends_flight = separation_ends_flight
+        self.separation_losses = []  # (t, id, other id, distance [m]) where a loss began (flights going on)
         self.scenario = scenario
         self.separation = separation
         self.max_time = max_time
@@ -200,6 +205,7 @@ class EpisodeJudge:
         self.landed_at = {}        # id -> sim time it landed
         self.steps = {a.id: 0 for a in scenario.autonomous()}
         self.start_time = None
+        self._losing = set()       # pairs below separation at the last picture (flights going on)
 
     def active(self, ident):
         return ident not in self.outcome
@@ -254,14 +260,21 @@ class EpisodeJudge:
         # between them).
         # (An aircraft decided off-track above for a non-finite state is out.)
         live = [s for s in present if self.active(s["id"]) or s["id"] not in self.runway] + on_runway
+        losing = set()
         for i in range(len(live)):
             for j in range(i + 1, len(live)):
                 a, b = live[i], live[j]
                 d = self._closest_since_last_picture(a, b)
-                if d < self.separation:
+                if d < self.separation and not self.separation_ends_flight:
+                    pair = (min(a["id"], b["id"]), max(a["id"], b["id"]))
+                    if pair not in self._losing:
+                        self.separation_losses.append((t, pair[0], pair[1], d))
+                    losing.add(pair)
+                elif d < self.separation:
                     for me, other in ((a, b), (b, a)):
                         decide(me["id"], "loss_of_separation", "%.0f m from aircraft %d" % (d, other["id"]))
         self.previous = {s["id"]: (t, s["position"][0], s["position"][1]) for s in live}
+        self._losing = losing
         occupants = [(s["id"], float(s["position"][0]), float(s["position"][1])) for s in on_runway]
         for ident in sorted(landed):
             r = self.runway[ident]
@@ -289,7 +302,7 @@ class EpisodeJudge:
     def done(self):
         return all(not self.active(i) for i in self.runway)
 
-    def _separation(self):
+    def separation_figures(self):
         """metrics.separation_figures over every aircraft's track and roll-out
         (a landed aircraft is still traffic)."""
         whole = {i: np.array(self.tracks.get(i, []) + self.rollouts.get(i, []))
@@ -301,7 +314,7 @@ class EpisodeJudge:
         """One result row per autonomous aircraft (see metrics.aggregate).
         references: {id: (M, 3) reference path}; latencies: {id: [ms, ...]}."""
         tracks = {i: (np.array(v)[:, 0], np.array(v)[:, 1:4]) for i, v in self.tracks.items() if v}
-        sep = self._separation()
+        sep = self.separation_figures()
         out = []
         for ident in sorted(a.id for a in self.scenario.autonomous()):
             outcome, t_end, detail = self.outcome.get(ident, ("timeout", None, "episode stopped"))
@@ -325,7 +338,7 @@ class EpisodeJudge:
     def human_rows(self):
         """One row per human aircraft: outcome, detail, time to it [s], the
         horizontal distance it flew to it [m] and its closest approach [m]."""
-        sep = self._separation()
+        sep = self.separation_figures()
         out = []
         for spec in self.scenario.humans():
             outcome, t_end, detail = self.outcome.get(spec.id, ("timeout", None, "episode stopped"))

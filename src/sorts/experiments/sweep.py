@@ -88,10 +88,14 @@ def roslaunch_command(job, folder, port, seed, launch_args):
             "seed:=%d" % seed, "out:=%s" % folder] + list(launch_args)
 
 
-def run(job_list, out, seed=1, workers=2, launch_args=(), log=print, command=roslaunch_command, base_port=BASE_PORT):
+def run(job_list, out, seed=1, workers=2, launch_args=(), log=print, command=roslaunch_command, base_port=BASE_PORT,
+        finished=None, unit="episodes"):
     """Run the jobs, `workers` at a time; returns {job name: exit code}, with
     NOT_STARTED for the jobs left out after a stop (see the module text).
-    `command(job, folder, port, seed, launch_args)` gives a job's argv.
+    `command(job, folder, port, seed, launch_args)` gives a job's argv;
+    `finished(job, folder)` how many of its job.count `unit` are done
+    (default: the episodes in the folder's episodes.csv; other launch jobs,
+    e.g. user-study sessions, count their own).
     Worker k's ROS master listens on base_port + 10 k (runs that share a
     machine, e.g. cluster array tasks on one node, need other base ports)."""
     stop_file = os.path.join(out, STOP_FILE)
@@ -126,11 +130,11 @@ def run(job_list, out, seed=1, workers=2, launch_args=(), log=print, command=ros
             with lock:
                 del running[job.name]
         # roslaunch exits 0 even when a required node died: count what was done.
-        done = _episodes_done(folder)
+        done = finished(job, folder) if finished is not None else _episodes_done(folder)
         if code == 0 and done < job.count:
             code = 1
-            log("%s: only %d of %d episodes finished (see %s/roslaunch.log); re-run to continue"
-                % (job.name, done, job.count, folder))
+            log("%s: only %d of %d %s finished (see %s/roslaunch.log); re-run to continue"
+                % (job.name, done, job.count, unit, folder))
         return code
 
     def worker(slot):

@@ -4,12 +4,16 @@ A study folder holds ``trials.csv`` (TRIAL_COLUMNS): who flew (participant,
 session), which scenario, the trial's place in the session and its second
 pilot (human, sorts or baseline), the objective measures of the second
 pilot's flight (outcome, seconds of lost separation, reference error) and the
-participant's ten 5-point ratings of it (the paper's questionnaire). Rows
+participant's ten 5-point ratings of it (the paper's questionnaire), with
+how the participant fared (outcome, delay against flying alone, for
+pilot-model participants) and who gave the ratings (a person at the
+questionnaire, the pilot model's rating model, or the synthetic study). Rows
 are only ever appended: a later session never rewrites an earlier one.
 ``load`` checks every row and names the file, row and column of a problem.
 """
 
 import csv
+import fcntl
 import math
 import os
 
@@ -33,8 +37,10 @@ QUESTIONS = {
     "human_like": "The second pilot was a human.",
 }
 TRIAL_COLUMNS = (["participant", "session", "scenario", "trial", "second_pilot", "order_seed", "outcome",
-                  "ls_duration_s", "reference_error_km", "closest_approach_m", "started"] + list(RATINGS))
-NUMBERS = ("ls_duration_s", "reference_error_km", "closest_approach_m")
+                  "ls_duration_s", "reference_error_km", "closest_approach_m", "participant_outcome",
+                  "participant_delay_s", "rated_by", "started"] + list(RATINGS))
+NUMBERS = ("ls_duration_s", "reference_error_km", "closest_approach_m", "participant_delay_s")
+RATED_BY = ("person", "pilot_model", "synthetic")
 
 
 def trials_path(folder):
@@ -43,24 +49,25 @@ def trials_path(folder):
 
 def append(folder, rows):
     """Append trial rows to the folder's trials.csv (created with its header),
-    flushed to disk; never rewrites what is there."""
+    flushed to disk; never rewrites what is there. Sessions run at once
+    (``sorts study run --workers``) take turns by a lock on the file."""
     os.makedirs(folder, exist_ok=True)
     path = trials_path(folder)
-    if os.path.isfile(path):
-        with open(path, newline="") as f:
-            header = next(csv.reader(f), None)
-        if header != TRIAL_COLUMNS:
+    for r in rows:
+        check_row(r, path, "new row")
+    with open(path, "a+", newline="") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)
+        f.seek(0)
+        header = next(csv.reader(f), None)
+        new = header is None
+        if not new and header != TRIAL_COLUMNS:
             raise ValueError("%s: columns %s are not this version's %s; use another study folder"
                              % (path, header, TRIAL_COLUMNS))
-        new = False
-    else:
-        new = True
-    with open(path, "a", newline="") as f:
+        f.seek(0, os.SEEK_END)
         writer = csv.DictWriter(f, TRIAL_COLUMNS)
         if new:
             writer.writeheader()
         for r in rows:
-            check_row(r, path, "new row")
             writer.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in TRIAL_COLUMNS})
         f.flush()
         os.fsync(f.fileno())
@@ -76,6 +83,8 @@ def check_row(r, path, where):
     if r["second_pilot"] not in SECOND_PILOTS:
         raise ValueError("%s, %s: second_pilot %r is not one of %s" % (path, where, r["second_pilot"],
                                                                       ", ".join(SECOND_PILOTS)))
+    if r.get("rated_by") not in RATED_BY:
+        raise ValueError("%s, %s: rated_by %r is not one of %s" % (path, where, r.get("rated_by"), ", ".join(RATED_BY)))
     for key in ("session", "trial"):
         try:
             out[key] = int(r[key])
@@ -103,7 +112,7 @@ def check_row(r, path, where):
     return out
 
 
-def load(folder):
+def load(folder, allow_empty=False):
     """Every trial row of a study folder, checked (a list of dicts)."""
     path = trials_path(folder)
     if not os.path.isfile(path):
@@ -113,6 +122,6 @@ def load(folder):
         if reader.fieldnames != TRIAL_COLUMNS:
             raise ValueError("%s: columns %s are not this version's %s" % (path, reader.fieldnames, TRIAL_COLUMNS))
         rows = [check_row(r, path, "row %d" % (i + 2)) for i, r in enumerate(reader)]
-    if not rows:
+    if not rows and not allow_empty:
         raise ValueError("%s: no trials" % path)
     return rows

@@ -15,9 +15,8 @@ of that.
 
 import numpy as np
 
-from sorts.study import records
+from sorts.study import protocol, records
 
-SCENARIOS = ("N_S", "S_N", "N_W", "W_N", "S_W", "W_S")
 DEFAULT_QUALITY = {"human": 0.0, "sorts": 0.0, "baseline": -1.2}
 
 
@@ -32,9 +31,9 @@ def rows(participants=26, seed=1, quality=None):
     for k in range(participants):
         who = "P%02d" % (k + 1)
         leniency = rng.normal(0.0, 0.5)
-        scenario = SCENARIOS[k % len(SCENARIOS)]
+        scenario = protocol.SCENARIOS[k % len(protocol.SCENARIOS)]
         order_seed = int(rng.integers(0, 2 ** 31 - 1))
-        order = list(np.random.default_rng(order_seed).permutation(records.SECOND_PILOTS))
+        order = protocol.trial_order(order_seed)
         for trial, pilot in enumerate(order, start=1):
             q = quality[pilot]
             base = 3.6 + q + leniency
@@ -49,6 +48,7 @@ def rows(participants=26, seed=1, quality=None):
                      ls_duration_s=round(ls, 1),
                      reference_error_km=round(float(rng.normal(1.0 if pilot == "baseline" else 0.55, 0.12)), 3),
                      closest_approach_m=round(float(rng.uniform(300.0, 600.0) if ls else rng.uniform(700.0, 3000.0))),
+                     participant_outcome="success", participant_delay_s=None, rated_by="synthetic",
                      started="synthetic")
             out.append(r)
     return out

@@ -164,6 +164,27 @@ def test_separation_is_judged_between_pictures(kbtp):
     assert rows[0]["closest_approach_m"] == pytest.approx(490.0)
 
 
+def test_in_the_user_study_a_loss_of_separation_does_not_end_the_flights(kbtp):
+    # 0 lands from a 2 km final; 1 flies across the final's extension, within 500 m of 0 for a while.
+    sc = episode.Scenario("t", [episode.AircraftSpec(0, role=episode.HUMAN, runway="26"), episode.AircraftSpec(1)])
+    judge = episode.EpisodeJudge(kbtp, sc, separation=500.0, max_time=120.0, separation_ends_flight=False)
+    decided = {}
+    for t in range(0, 121):
+        states = [on_final_26(kbtp, 0, t), state(1, 1470.0 + 2000.0 - 45.0 * t, -3000.0 + 100.0 * t, 900.0,
+                                                      math.pi / 2)]
+        for ident, outcome, _ in judge.update(float(t), states):
+            decided.setdefault(ident, (outcome, t))
+    assert decided[0] == ("success", 45)              # it landed all the same
+    assert decided[1] == ("timeout", 120)
+    assert len(judge.separation_losses) == 1         # one loss, recorded once while it lasted
+    t0, a, b, d = judge.separation_losses[0]
+    assert (a, b) == (0, 1) and d < 500.0
+    fig = judge.separation_figures()
+    assert fig[0]["time_below_d_s"] == pytest.approx(fig[1]["time_below_d_s"])
+    # From 500 m closing at 100 m/s across to 500 m opening: about 10 s within separation.
+    assert 8.0 <= fig[0]["time_below_d_s"] <= 12.0 and fig[0]["closest_approach_m"] < 100.0
+
+
 def test_scripted_traffic_causes_loss_of_separation_but_is_not_judged(kbtp):
     sc = episode.Scenario("t", [episode.AircraftSpec(0), episode.AircraftSpec(9, role=episode.SCRIPTED)])
     judge = episode.EpisodeJudge(kbtp, sc, max_time=50.0)

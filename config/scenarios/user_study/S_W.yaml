@@ -1,0 +1,11 @@
+# User-study scenario (S, W) (the paper's six pairs): the participant
+# flies aircraft 0 in from the south, the second pilot aircraft 1 in from the
+# west; both 10 km out on the spawn ring at pattern altitude + 500 ft,
+# heading for the field, landing on runway 26. user_study.launch gives the
+# second pilot its aircraft id and role per trial (sorts.study.protocol); as a
+# plain scenario (fly.launch scenario:=... second_pilot:=sorts|baseline)
+# aircraft 1 is autonomous.
+name: user_study_S_W
+aircraft:
+  - {id: 0, role: human, position: [735.0, -10000.0, 837.2], heading_deg: 90.0, airspeed_kt: 80, runway: "26", entry: S}
+  - {id: 1, role: autonomous, position: [-9265.0, 0.0, 837.2], heading_deg: 0.0, airspeed_kt: 80, runway: "26", entry: W}

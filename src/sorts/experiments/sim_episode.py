@@ -1,0 +1,186 @@
+"""One episode in the flight simulator, as a ROS client: what the episode
+manager (self-play) and the user-study session (sorts.study) share.
+
+``SimulatorClient.fly(scenario, seed, judge, log_path)`` resets the
+simulator with the scenario's wind and time held at 0, spawns the aircraft,
+releases the clock, feeds every traffic picture to the judge (an
+``episode.EpisodeJudge``), hands aircraft that landed to the simulator's
+roll-out (/flight_sim/land: they stay traffic on the runway until they turn
+off), removes aircraft that failed, confirms each picture on
+/flight_sim/judged (in lockstep with ~wait_for_judge the simulator waits for
+that, so removals take effect at a defined picture), and freezes the
+simulator again once all are decided. Meanwhile it writes the LCM event log
+(pictures, decisions, commands, events) and collects the planners' decision
+times, intent fallbacks and the go-arounds announced on /sorts/events.
+"""
+
+import collections
+import queue
+import time
+
+import rospy
+from geometry_msgs.msg import Point
+from std_msgs.msg import Time
+from std_srvs.srv import Trigger
+
+from sorts.experiments import episode
+from sorts.msg import AircraftCommand, Event, PlannerDecision, Traffic
+from sorts.srv import LandAircraft, RemoveAircraft, ResetSimulation, SpawnAircraft
+from sorts.viz import event_log
+
+ROLE_NAMES = {episode.AUTONOMOUS: "autonomous", episode.SCRIPTED: "scripted", episode.HUMAN: "human"}
+
+
+def wait_for_commanders(count, timeout=120.0):
+    """Until `count` nodes publish /aircraft_command and listen to /traffic
+    (planners, the pilot model): an episode must not start before them, or
+    its first decisions would differ from run to run."""
+    import rosgraph
+
+    master = rosgraph.Master(rospy.get_name())
+    deadline = time.monotonic() + timeout
+    while count > 0 and not rospy.is_shutdown():
+        pubs, subs, _ = master.getSystemState()
+        commanders = set(next((n for t, n in pubs if t == "/aircraft_command"), []))
+        listeners = set(next((n for t, n in subs if t == "/traffic"), []))
+        if len(commanders & listeners) >= count:
+            return
+        if time.monotonic() > deadline:
+            raise RuntimeError("only %d of %d planners are up after %.0f s" % (
+                len(commanders & listeners), count, timeout))
+        time.sleep(0.2)
+
+
+class SimulatorClient:
+    def __init__(self, wait_for_intent=False, commanders=0, wall_limit=1800.0):
+        self.wall_limit = wall_limit
+        self.pictures = queue.Queue()
+        self.latencies = collections.defaultdict(list)   # aircraft id -> decision times [ms]
+        self.fallbacks = {}                                # aircraft id -> intent fallbacks so far
+        self.go_arounds = collections.Counter()            # aircraft id -> go-arounds announced this episode
+        self.log = None
+        rospy.Subscriber("/traffic", Traffic, self.pictures.put, queue_size=1000)
+        rospy.Subscriber("/sorts/events", Event, self.on_event, queue_size=1000)
+        rospy.Subscriber("/planner_decision", PlannerDecision, self.on_decision, queue_size=100)
+        rospy.Subscriber("/aircraft_command", AircraftCommand, self.on_command, queue_size=100)
+        self.events = rospy.Publisher("/sorts/events", Event, queue_size=100)
+        self.judged = rospy.Publisher("/flight_sim/judged", Time, queue_size=1000)
+        for name in ("/flight_sim/reset", "/flight_sim/spawn", "/flight_sim/remove", "/flight_sim/land",
+                     "/flight_sim/release"):
+            rospy.wait_for_service(name, timeout=60.0)
+        if wait_for_intent:
+            rospy.wait_for_service("/intent/query", timeout=120.0)
+        wait_for_commanders(commanders)
+        self.reset = rospy.ServiceProxy("/flight_sim/reset", ResetSimulation)
+        self.spawn = rospy.ServiceProxy("/flight_sim/spawn", SpawnAircraft)
+        self.remove = rospy.ServiceProxy("/flight_sim/remove", RemoveAircraft)
+        self.land = rospy.ServiceProxy("/flight_sim/land", LandAircraft)
+        self.release = rospy.ServiceProxy("/flight_sim/release", Trigger)
+
+    # ---- telemetry ---------------------------------------------------------------------
+    def on_decision(self, msg):
+        self.latencies[msg.aircraft_id].append(msg.latency_ms)
+        self.fallbacks[msg.aircraft_id] = msg.intent_fallbacks
+        if self.log is not None:
+            self.log.write("PLANNER_DECISION", event_log.decision_to_lcm(msg))
+
+    def on_event(self, msg):
+        if msg.kind == "go_around":
+            self.go_arounds[msg.aircraft_id] += 1
+
+    def on_command(self, msg):
+        if self.log is not None:
+            stamp = msg.header.stamp if msg.header.stamp.to_sec() > 0 else msg.decision_stamp
+            self.log.write("COMMAND", event_log.command_to_lcm(msg, event_log.utime(stamp)))
+
+    def event(self, t, kind, ident, text):
+        msg = Event(kind=kind, aircraft_id=ident, text=text)
+        msg.header.stamp = rospy.Time.from_sec(max(t, 0.0))
+        self.events.publish(msg)
+        if self.log is not None:
+            self.log.event(int(max(t, 0.0) * 1e6), kind, ident, text)
+
+    # ---- one episode -------------------------------------------------------------------
+    def fly(self, sc, seed, judge, log_path, name="episode"):
+        """Fly scenario `sc` to the end under `judge`, the LCM log to
+        `log_path`. Returns the last picture's sim time, or None when ROS
+        shut down meanwhile (the episode is to be run again)."""
+        self.go_arounds.clear()
+        self.latencies.clear()
+        self.fallbacks.clear()
+        reply = self.reset(wind=list(sc.wind), gust_std=0.0, seed=seed, hold=True)
+        if not reply.ok:
+            raise RuntimeError("simulator reset refused: %s" % reply.message)
+        while not self.pictures.empty():  # pictures of the previous episode
+            self.pictures.get_nowait()
+        self.log = event_log.EventLogWriter(log_path)
+        for spec in sc.aircraft:
+            reply = self.spawn(id=spec.id, role=spec.role, position=Point(*spec.position), heading=spec.heading,
+                               airspeed=spec.airspeed, script_file=spec.script_file,
+                               script_aircraft_id=spec.script_aircraft_id, script_time_offset=0.0)
+            if not reply.ok:
+                raise RuntimeError("cannot spawn aircraft %d: %s" % (spec.id, reply.message))
+            self.event(0.0, "spawn", spec.id, "%s -> runway %s via %s" % (ROLE_NAMES[spec.role], spec.runway,
+                                                                          spec.entry))
+        reply = self.release()  # every aircraft starts at t = 0, whatever the spawns took
+        if not reply.success:
+            raise RuntimeError("simulator release refused: %s" % reply.message)
+
+        wall_start = time.monotonic()
+        last_t = 0.0
+        started = False  # the released episode's first picture (t = 0) seen
+        losses = 0
+        while not judge.done() and not rospy.is_shutdown():
+            if time.monotonic() - wall_start > self.wall_limit:
+                rospy.logwarn("%s: wall-clock limit %.0f s reached", name, self.wall_limit)
+                break
+            try:
+                pic = self.pictures.get(timeout=1.0)
+            except queue.Empty:
+                continue
+            t = pic.header.stamp.to_sec()
+            # Anything before the released t = 0 picture is from before the reset
+            # (afterwards the simulator publishes nothing of another episode).
+            if not started and t > 1e-6:
+                continue
+            started = True
+            last_t = t
+            self.log.write("TRAFFIC", event_log.traffic_to_lcm(pic))
+            states = [{"id": a.id, "position": (a.position.x, a.position.y, a.position.z), "heading": a.heading,
+                       "velocity": (a.velocity.x, a.velocity.y), "vertical_rate": a.vertical_rate,
+                       "on_runway": a.on_runway} for a in pic.aircraft]
+            for ident, outcome, detail in judge.update(t, states, pic.decision):
+                self.event(t, outcome, ident, detail)
+                self.leave(ident, outcome, sc)
+            for lt, a, b, d in judge.separation_losses[losses:]:   # flights going on (the user study)
+                self.event(lt, "separation_lost", a, "%.0f m from aircraft %d" % (d, b))
+            losses = len(judge.separation_losses)
+            if not judge.done():
+                self.judged.publish(Time(data=pic.header.stamp))
+        # Freeze the simulator while the results are written (the next episode resets it anyway).
+        try:
+            if not rospy.is_shutdown():
+                self.reset(wind=[], gust_std=0.0, seed=0, hold=True)
+        except (rospy.ServiceException, rospy.ROSInterruptException) as e:
+            rospy.logwarn("%s: could not hold the simulator after it: %s", name, e)
+        if rospy.is_shutdown():
+            self.close_log()
+            return None
+        self.wall_s = time.monotonic() - wall_start
+        return last_t
+
+    def close_log(self):
+        if self.log is not None:
+            self.log.close()
+            self.log = None
+
+    def leave(self, ident, outcome, sc):
+        """A landed aircraft rolls out (it stays traffic on the runway); any
+        other decided aircraft leaves the simulator."""
+        if outcome == "success":
+            runway = next(a.runway for a in sc.aircraft if a.id == ident)
+            reply = self.land(id=ident, runway=runway)
+            if reply.ok:
+                return
+            rospy.logwarn("aircraft %d cannot roll out (%s); removing it", ident, reply.message)
+        self.remove(id=ident)
