@@ -26,9 +26,11 @@
   <arg name="tree_markers" default="false" doc="publish the ego's explored futures on /planner_tree_markers"/>
   <arg name="planner_config" default="$(find sorts)/config/planner.yaml"/>
   <arg name="output" default="screen"/>
+  <arg name="respawn" default="false" doc="restart the node when it dies (self-play: its aircraft fails that episode, the next one has it back)"/>
 
   <group ns="planner_$(arg aircraft_id)">
-    <node pkg="sorts" type="sorts_planner" name="sorts_planner" output="$(arg output)">
+    <node pkg="sorts" type="sorts_planner" name="sorts_planner" output="$(arg output)" respawn="$(arg respawn)"
+          respawn_delay="1">
       <!-- ~config/planner/* and ~config/baseline/*: every search constant -->
       <rosparam command="load" file="$(arg planner_config)" ns="config"/>
       <param name="config/planner/max_iterations" value="$(arg budget)"/>

@@ -21,6 +21,7 @@
   <arg name="compass" default="false" doc="random scenarios spawn at the 8 compass directions only"/>
   <arg name="max_episode_s" default="1200.0" doc="timeout per episode [sim s]"/>
   <arg name="decision_deadline" default="10.0" doc="wall seconds the simulator waits for each planner"/>
+  <arg name="decision_period" default="10.0" doc="sim seconds between decisions (planners re-plan; each flies this much of its primitive)"/>
   <!-- Lockstep: the planner waits for the intent service as long as the simulator waits for the planner,
        so machine load never turns p_theta uniform (fallback only when the service is gone or refuses). -->
   <arg name="intent_deadline_ms" default="$(eval 1000.0 * decision_deadline)" doc="longest wait for one intent call [ms]"/>
@@ -31,6 +32,7 @@
   <include file="$(find sorts)/launch/flight_sim.launch">
     <arg name="clock_mode" value="lockstep"/>
     <arg name="decision_deadline" value="$(arg decision_deadline)"/>
+    <arg name="decision_period" value="$(arg decision_period)"/>
     <arg name="wait_for_judge" value="true"/>
     <arg name="paced_humans" value="true"/>
   </include>
@@ -53,6 +55,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 1)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="1"/>
@@ -61,6 +64,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 2)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="2"/>
@@ -69,6 +73,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 3)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="3"/>
@@ -77,6 +82,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 4)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="4"/>
@@ -85,6 +91,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 5)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="5"/>
@@ -93,6 +100,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 6)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="6"/>
@@ -101,6 +109,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 7)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="7"/>
@@ -109,6 +118,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="respawn" value="true"/>
   </include>
 
   <node pkg="sorts" type="episode_manager" name="episode_manager" output="screen" required="$(arg required)">

@@ -29,6 +29,7 @@
   <arg name="gamepad" default="true" doc="input:=joystick: read a gamepad with teleop_gamepad"/>
   <arg name="gamepad_device" default="" doc="its evdev device (empty: the first with X and Y axes)"/>
   <arg name="viz" default="$(eval input != 'pilot_model')" doc="open rviz with the participant's view"/>
+  <arg name="decision_period" default="10.0" doc="sim seconds between the planners' decisions"/>
   <arg name="decision_deadline" default="10.0" doc="input:=pilot_model (lockstep): wall seconds to wait for each planner"/>
   <arg name="required" default="true" doc="the launch ends when the session is done"/>
   <arg name="person" value="$(eval input in ('keyboard', 'joystick'))"/>
@@ -49,6 +50,7 @@
     <arg name="clock_mode" value="$(eval 'realtime' if person or second_human == 'person' else 'lockstep')"/>
     <arg name="rate" value="$(eval 5.0 if person or second_human == 'person' else 1.0)"/>
     <arg name="decision_deadline" value="$(arg decision_deadline)"/>
+    <arg name="decision_period" value="$(arg decision_period)"/>
     <arg name="wait_for_judge" value="$(eval not (person or second_human == 'person'))"/>
     <arg name="paced_humans" value="$(eval not (person or second_human == 'person'))"/>
   </include>
@@ -63,6 +65,7 @@
     <arg name="runway" value="26"/>
     <arg name="separation" value="$(arg separation)"/>
     <arg name="intent_deadline_ms" value="$(eval 1000.0 * decision_deadline)"/>
+    <arg name="respawn" value="true"/>
   </include>
   <include file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="2"/>
@@ -70,6 +73,7 @@
     <arg name="runway" value="26"/>
     <arg name="separation" value="$(arg separation)"/>
     <arg name="intent_deadline_ms" value="$(eval 1000.0 * decision_deadline)"/>
+    <arg name="respawn" value="true"/>
   </include>
 
   <!-- The pilot model flies the human second pilot (aircraft 3) and, with input:=pilot_model, the participant (0). -->

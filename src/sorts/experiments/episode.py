@@ -10,7 +10,9 @@ aircraft is on that runway; landing on an occupied runway is a
 aircraft come closer than d horizontally, at a picture or between two (both
 flying straight between them; both fail; judged before landing in the same
 picture, so a loss of separation at the moment of landing counts),
-off-track when it leaves the boundary, or by timeout. An aircraft that has
+off-track when it leaves the boundary, or by timeout; ``planner_failed``
+when the node flying it died or stopped answering (decided by the episode's
+runner, ``fail``). An aircraft that has
 failed leaves the episode; one that landed rolls out on the runway (the
 simulator flags it ``on_runway``) and stays traffic until it turns off: it
 occupies the runway and counts for everybody's separation. Human aircraft
@@ -298,6 +300,15 @@ class EpisodeJudge:
             for ident in self.runway:
                 decide(ident, "timeout", "%.0f s without landing" % (t - self.start_time))
         return decided
+
+    def fail(self, t, ident, outcome, detail):
+        """Decide an outcome the pictures do not show (e.g. planner_failed:
+        the node flying the aircraft died). Returns [(id, outcome, detail)],
+        empty when the aircraft was already decided or is not judged."""
+        if ident not in self.runway or not self.active(ident):
+            return []
+        self.outcome[ident] = (outcome, t, detail)
+        return [(ident, outcome, detail)]
 
     def done(self):
         return all(not self.active(i) for i in self.runway)

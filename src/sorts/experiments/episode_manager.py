@@ -70,11 +70,14 @@ class EpisodeManager:
                   "scenario": self.scenario_file, "runway": self.runway, "compass": self.compass,
                   "separation_m": self.separation, "max_episode_s": self.max_episode,
                   "budget": self.budget, "separation_margin_m": self.separation_margin,
-                  "humans": self.humans, "human_profile": self.human_profile}
+                  "humans": self.humans, "human_profile": self.human_profile,
+                  # The simulator's, as roslaunch set it before any node started.
+                  "decision_period_s": float(p("/flight_sim/decision_period", 10.0))}
         self.store = results.ResultStore(self.out, config)
 
         self.sim = sim_episode.SimulatorClient(bool(p("~wait_for_intent", False)),
-                                               int(p("~wait_for_planners", self.agents)), self.wall_limit)
+                                               int(p("~wait_for_planners", self.agents)), self.wall_limit,
+                                               self.planner_ns, int(p("~planner_failure_decisions", 3)))
 
     # ---- one episode -------------------------------------------------------------------
     def scenario(self, index):

@@ -164,7 +164,7 @@ def mean_interval(values):
     return (m, m - half, m + half)
 
 
-OUTCOMES = ("success", "loss_of_separation", "runway_conflict", "timeout", "off_track")
+OUTCOMES = ("success", "loss_of_separation", "runway_conflict", "timeout", "off_track", "planner_failed")
 
 
 def aggregate(rows):
@@ -175,7 +175,7 @@ def aggregate(rows):
     n = len(rows)
     out = {"aircraft": n}
     names = {"success": "success_rate", "loss_of_separation": "los_rate", "runway_conflict": "runway_conflict_rate",
-             "timeout": "timeout_rate", "off_track": "offtrack_rate"}
+             "timeout": "timeout_rate", "off_track": "offtrack_rate", "planner_failed": "planner_failed_rate"}
     for outcome, key in names.items():
         k = sum(1 for r in rows if r["outcome"] == outcome)
         lo, hi = wilson_interval(k, n)

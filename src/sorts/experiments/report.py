@@ -117,6 +117,10 @@ def notes(results, reference=None, real_dir=None):
                                              "; their row is each real arrival judged like the landings "
                                              "(tracks that end before the threshold continued to it)"))
     for m in results:
+        failed = (m.get("planner_failed_rate") or {}).get("count", 0)
+        if failed:
+            out.append("%s: %d aircraft planner_failed (the node flying it died or stopped answering; counted in "
+                       "every rate's denominator, not in the table's columns)." % (m["_dir"], failed))
         a = m.get("_approach")
         if a is None:
             out.append("%s: no tracks of successful aircraft, landing columns n/a." % m["_dir"])

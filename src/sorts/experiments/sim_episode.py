@@ -12,19 +12,30 @@ that, so removals take effect at a defined picture), and freezes the
 simulator again once all are decided. Meanwhile it writes the LCM event log
 (pictures, decisions, commands, events) and collects the planners' decision
 times, intent fallbacks and the go-arounds announced on /sorts/events.
+
+A planner that fails fails only its own aircraft: at every decision picture
+the node flying each autonomous aircraft (planner_ns % id) must still be the
+one registered with the master when the episode started, and must not have
+missed the simulator's lockstep deadline (/flight_sim/status) at
+`failure_decisions` decision pictures in a row. Otherwise the aircraft is
+decided ``planner_failed`` and leaves the episode (the simulator had held
+its last command meanwhile); the others fly on. A planner that roslaunch
+respawns (self_play.launch does) flies again from the next episode, which
+waits for every planner before it starts.
 """
 
 import collections
 import queue
 import time
 
+import rosgraph
 import rospy
 from geometry_msgs.msg import Point
 from std_msgs.msg import Time
 from std_srvs.srv import Trigger
 
 from sorts.experiments import episode
-from sorts.msg import AircraftCommand, Event, PlannerDecision, Traffic
+from sorts.msg import AircraftCommand, Event, PlannerDecision, SimStatus, Traffic
 from sorts.srv import LandAircraft, RemoveAircraft, ResetSimulation, SpawnAircraft
 from sorts.viz import event_log
 
@@ -52,8 +63,14 @@ def wait_for_commanders(count, timeout=120.0):
 
 
 class SimulatorClient:
-    def __init__(self, wait_for_intent=False, commanders=0, wall_limit=1800.0):
+    def __init__(self, wait_for_intent=False, commanders=0, wall_limit=1800.0, planner_ns="/planner_%d/sorts_planner",
+                 failure_decisions=3):
         self.wall_limit = wall_limit
+        self.commanders = commanders
+        self.planner_ns = planner_ns
+        self.failure_decisions = failure_decisions
+        self.master = rosgraph.Master(rospy.get_name())
+        self.misses = {}                                   # aircraft id -> lockstep deadline misses this episode
         self.pictures = queue.Queue()
         self.latencies = collections.defaultdict(list)   # aircraft id -> decision times [ms]
         self.fallbacks = {}                                # aircraft id -> intent fallbacks so far
@@ -63,6 +80,7 @@ class SimulatorClient:
         rospy.Subscriber("/sorts/events", Event, self.on_event, queue_size=1000)
         rospy.Subscriber("/planner_decision", PlannerDecision, self.on_decision, queue_size=100)
         rospy.Subscriber("/aircraft_command", AircraftCommand, self.on_command, queue_size=100)
+        rospy.Subscriber("/flight_sim/status", SimStatus, self.on_status, queue_size=10)
         self.events = rospy.Publisher("/sorts/events", Event, queue_size=100)
         self.judged = rospy.Publisher("/flight_sim/judged", Time, queue_size=1000)
         for name in ("/flight_sim/reset", "/flight_sim/spawn", "/flight_sim/remove", "/flight_sim/land",
@@ -83,6 +101,16 @@ class SimulatorClient:
         self.fallbacks[msg.aircraft_id] = msg.intent_fallbacks
         if self.log is not None:
             self.log.write("PLANNER_DECISION", event_log.decision_to_lcm(msg))
+
+    def on_status(self, msg):
+        self.misses = dict(zip(msg.aircraft_ids, msg.deadline_misses))  # one assignment: read whole elsewhere
+
+    def planner_node(self, ident):
+        """The URI of the node registered as aircraft `ident`'s planner (None: none)."""
+        try:
+            return self.master.lookupNode(self.planner_ns % ident)
+        except (rosgraph.MasterError, OSError):
+            return None
 
     def on_event(self, msg):
         if msg.kind == "go_around":
@@ -108,6 +136,10 @@ class SimulatorClient:
         self.go_arounds.clear()
         self.latencies.clear()
         self.fallbacks.clear()
+        wait_for_commanders(self.commanders)  # a planner respawned after a failure is back
+        planners = {a.id: self.planner_node(a.id) for a in sc.autonomous()}
+        streaks = {i: 0 for i in planners}
+        seen_misses = {i: 0 for i in planners}
         reply = self.reset(wind=list(sc.wind), gust_std=0.0, seed=seed, hold=True)
         if not reply.ok:
             raise RuntimeError("simulator reset refused: %s" % reply.message)
@@ -149,7 +181,10 @@ class SimulatorClient:
             states = [{"id": a.id, "position": (a.position.x, a.position.y, a.position.z), "heading": a.heading,
                        "velocity": (a.velocity.x, a.velocity.y), "vertical_rate": a.vertical_rate,
                        "on_runway": a.on_runway} for a in pic.aircraft]
-            for ident, outcome, detail in judge.update(t, states, pic.decision):
+            decided = judge.update(t, states, pic.decision)
+            if pic.decision and t > 1e-6:
+                decided += self.failed_planners(t, judge, planners, streaks, seen_misses)
+            for ident, outcome, detail in decided:
                 self.event(t, outcome, ident, detail)
                 self.leave(ident, outcome, sc)
             for lt, a, b, d in judge.separation_losses[losses:]:   # flights going on (the user study)
@@ -168,6 +203,29 @@ class SimulatorClient:
             return None
         self.wall_s = time.monotonic() - wall_start
         return last_t
+
+    def failed_planners(self, t, judge, planners, streaks, seen_misses):
+        """At a decision picture: the aircraft whose planner died, was
+        replaced or kept missing the deadline, decided planner_failed."""
+        misses = self.misses
+        out = []
+        for ident, uri in planners.items():
+            if not judge.active(ident):
+                continue
+            now = self.planner_node(ident)
+            count = int(misses.get(ident, 0))
+            streaks[ident] = streaks[ident] + 1 if count > seen_misses[ident] else 0
+            seen_misses[ident] = count
+            if uri is None or now != uri:
+                why = ("no planner node %s" % (self.planner_ns % ident) if uri is None else
+                       "planner node %s %s" % (self.planner_ns % ident, "died" if now is None else "restarted"))
+            elif streaks[ident] >= self.failure_decisions:
+                why = "planner missed %d decision deadlines in a row" % streaks[ident]
+            else:
+                continue
+            rospy.logwarn("aircraft %d: %s at t=%.0f s; planner_failed, the others fly on", ident, why, t)
+            out += judge.fail(t, ident, "planner_failed", why)
+        return out
 
     def close_log(self):
         if self.log is not None:

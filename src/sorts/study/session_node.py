@@ -93,7 +93,8 @@ class StudySession:
             self.profiles[self.participant_profile].conflict_distance_m)
         # The planners (two), the pilot model and the participant's input must be up before a trial starts.
         self.sim = sim_episode.SimulatorClient(wait_for_intent=True, commanders=int(p("~wait_for_commanders", 3)),
-                                               wall_limit=float(p("~max_trial_wall_s", 3600.0)))
+                                               wall_limit=float(p("~max_trial_wall_s", 3600.0)),
+                                               planner_ns=self.planner_ns)
 
     def resume(self):
         """(session number, trials already done): an unfinished session of

@@ -185,6 +185,29 @@ def test_in_the_user_study_a_loss_of_separation_does_not_end_the_flights(kbtp):
     assert 8.0 <= fig[0]["time_below_d_s"] <= 12.0 and fig[0]["closest_approach_m"] < 100.0
 
 
+def test_a_failed_planner_fails_only_its_aircraft(kbtp):
+    from sorts.experiments import metrics
+
+    sc = episode.Scenario("t", [episode.AircraftSpec(0, runway="26"), episode.AircraftSpec(1),
+                                episode.AircraftSpec(9, role=episode.SCRIPTED)])
+    judge = episode.EpisodeJudge(kbtp, sc, separation=500.0, max_time=100.0)
+    far = state(1, -6000.0, 5000.0, 900.0, 0.0)
+    assert judge.update(0.0, [on_final_26(kbtp, 0, 0), far]) == []
+    assert judge.fail(10.0, 1, "planner_failed", "planner node /planner_1/sorts_planner died") == [
+        (1, "planner_failed", "planner node /planner_1/sorts_planner died")]
+    assert judge.fail(11.0, 1, "planner_failed", "again") == []            # decided once
+    assert judge.fail(11.0, 9, "planner_failed", "scripted") == []         # not judged
+    decided = {}
+    for t in range(1, 60):
+        for ident, outcome, _ in judge.update(float(t), [on_final_26(kbtp, 0, t)]):
+            decided[ident] = outcome
+    assert decided == {0: "success"} and judge.done()
+    rows = {r["aircraft"]: r for r in judge.rows()}
+    assert rows[1]["outcome"] == "planner_failed" and rows[1]["time_s"] == 10.0
+    m = metrics.aggregate(list(rows.values()))
+    assert m["planner_failed_rate"]["count"] == 1 and m["success_rate"]["value"] == 0.5
+
+
 def test_scripted_traffic_causes_loss_of_separation_but_is_not_judged(kbtp):
     sc = episode.Scenario("t", [episode.AircraftSpec(0), episode.AircraftSpec(9, role=episode.SCRIPTED)])
     judge = episode.EpisodeJudge(kbtp, sc, max_time=50.0)
