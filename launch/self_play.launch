@@ -16,6 +16,7 @@
   <arg name="separation" default="500.0" doc="loss of separation below this horizontal distance [m] (paper code: 300)"/>
   <arg name="separation_margin" default="100.0" doc="planners keep separation + this [m] (judged: separation)"/>
   <arg name="budget" default="1000" doc="planner searches per decision"/>
+  <arg name="planner_config" default="$(find sorts)/config/planner.yaml" doc="the planners' constants (~config/planner, ~config/baseline)"/>
   <arg name="scenario" default="" doc="scenario YAML (empty: random scenarios from the seed)"/>
   <arg name="runway" default="26" doc="goal runway of random scenarios"/>
   <arg name="compass" default="false" doc="random scenarios spawn at the 8 compass directions only"/>
@@ -55,6 +56,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 1)" file="$(find sorts)/launch/planner.launch">
@@ -64,6 +66,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 2)" file="$(find sorts)/launch/planner.launch">
@@ -73,6 +76,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 3)" file="$(find sorts)/launch/planner.launch">
@@ -82,6 +86,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 4)" file="$(find sorts)/launch/planner.launch">
@@ -91,6 +96,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 5)" file="$(find sorts)/launch/planner.launch">
@@ -100,6 +106,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 6)" file="$(find sorts)/launch/planner.launch">
@@ -109,6 +116,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 7)" file="$(find sorts)/launch/planner.launch">
@@ -118,6 +126,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
+    <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="respawn" value="true"/>
   </include>
 
@@ -136,6 +145,7 @@
     <param name="runway" value="$(arg runway)"/>
     <param name="compass" value="$(arg compass)"/>
     <param name="max_episode_s" value="$(arg max_episode_s)"/>
+    <param name="planner_config" value="$(arg planner_config)"/>
     <param name="wait_for_intent" value="$(arg intent)"/>
   </node>
 

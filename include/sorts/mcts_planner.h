@@ -105,6 +105,16 @@ struct PlannerConfig {
   // Reaching the goal beats every cost-map value (those are in [0, 1]), so a
   // search that sees the goal prefers it to loitering in well-trodden cells.
   double goal_value = 2.0;
+  // How much a landing is worth by the final it ends (#14: the value must not
+  // reward arriving sooner by cutting in). With goal_full_final > 0, a
+  // landing after an established run of at least goal_full_final metres is
+  // worth goal_value, one after the shortest run the landing definition
+  // accepts (the airport's min_established, 1/4 mile) goal_short_final_fraction
+  // of it, linearly between: a tree that sees a short-final landing no longer
+  // prefers it by the whole goal_value to flying the pattern on. 0: every
+  // landing is worth goal_value (the paper's terminal value).
+  double goal_full_final = 0.0;               // [m]
+  double goal_short_final_fraction = 0.5;     // in [0, 1]
   double collision_value = -1.0;  // also the value a virtual-loss visit counts as
   double boundary_value = -1.0;
 };
@@ -169,6 +179,8 @@ class MctsPlanner {
   void reprune_root();
   int create_child(int parent, int action);
   void evaluate_values(int node);
+  // goal_value scaled by the established final the landing ends (goal_full_final).
+  double landing_value(const ApproachProgress& approach) const;
   // Does a move's sample p, at along-track distance `along` (the previous
   // sample's: along_before), descending at vertical_rate, cross runway's
   // gate low over its strip (a would-be landing)?

@@ -47,6 +47,10 @@ void validate_config(const PlannerConfig& c) {
   if (!std::isfinite(c.goal_value) || !std::isfinite(c.collision_value) || !std::isfinite(c.boundary_value)) {
     bad("terminal values must be finite");
   }
+  if (!std::isfinite(c.goal_full_final) || c.goal_full_final < 0.0) bad("goal_full_final_m must be >= 0");
+  if (!(c.goal_short_final_fraction >= 0.0 && c.goal_short_final_fraction <= 1.0)) {
+    bad("goal_short_final_fraction must be in [0, 1]");
+  }
 }
 
 MctsPlanner::MctsPlanner(const PlannerConfig& config, const PrimitiveLibrary& library, const Airport& airport,
@@ -275,7 +279,7 @@ void MctsPlanner::evaluate_values(int node) {
   float* v = tree_.values(node);
   for (size_t j = 0; j < tree_agents_.size(); ++j) {
     if (st[j].status == AgentStatus::kReachedGoal) {
-      v[j] = static_cast<float>(config_.goal_value);
+      v[j] = static_cast<float>(landing_value(st[j].approach));
     } else if (st[j].status == AgentStatus::kLeftBoundary) {
       v[j] = static_cast<float>(config_.boundary_value);
     } else if (st[j].status == AgentStatus::kRunwayConflict) {
@@ -286,6 +290,15 @@ void MctsPlanner::evaluate_values(int node) {
       v[j] = static_cast<float>(x);
     }
   }
+}
+
+double MctsPlanner::landing_value(const ApproachProgress& approach) const {
+  if (config_.goal_full_final <= 0.0) return config_.goal_value;
+  const double shortest = airport_.landing.min_established;
+  const double run = approach.established_since - airport_.landing.gate_along;  // the final it landed from
+  const double span = std::max(config_.goal_full_final - shortest, 1e-9);
+  const double f = std::clamp((run - shortest) / span, 0.0, 1.0);
+  return config_.goal_value * (config_.goal_short_final_fraction + (1.0 - config_.goal_short_final_fraction) * f);
 }
 
 int MctsPlanner::create_child(int parent, int action) {

@@ -99,6 +99,8 @@ PlannerConfig planner_config_from_yaml(const std::string& text, const std::strin
   c.reuse_heading_tolerance = units::deg(heading_deg);
   k.get("node_capacity", &c.node_capacity);
   k.number("goal_value", &c.goal_value);
+  k.number("goal_full_final_m", &c.goal_full_final);
+  k.number("goal_short_final_fraction", &c.goal_short_final_fraction);
   k.number("collision_value", &c.collision_value);
   k.number("boundary_value", &c.boundary_value);
   k.finish();

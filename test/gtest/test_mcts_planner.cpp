@@ -265,6 +265,37 @@ TEST(MctsPlanner, LandsFromAnEstablishedFinal) {
   EXPECT_LE(sorts::final_coordinates(A(), 0, t.states(child)[0].position, 0.0).along, 0.0);
 }
 
+// goal_full_final: a landing is worth goal_value only after an established
+// final of that length, less the shorter the final (#14).
+TEST(MctsPlanner, ALandingIsWorthItsEstablishedFinal) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 300;
+  c.goal_full_final = 3000.0;
+  c.goal_short_final_fraction = 0.5;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  const sorts::Decision d = planner.plan(single(on_final_08(1, 600.0, true)));
+  const sorts::SearchTree& t = planner.tree();
+  const int child = t.edges(0)[d.primitive].child;
+  ASSERT_GE(child, 0);
+  ASSERT_EQ(t.node(child).reason, sorts::TerminalReason::kGoal);
+  const double run = t.states(child)[0].approach.established_since - A().landing.gate_along;
+  const double shortest = A().landing.min_established;
+  const double expected = c.goal_value * (0.5 + 0.5 * (run - shortest) / (3000.0 - shortest));
+  EXPECT_NEAR(t.values(child)[0], expected, 1e-4);
+  EXPECT_LT(t.values(child)[0], c.goal_value);        // a ~1 km final is not a full one
+  EXPECT_GT(t.values(child)[0], 0.5 * c.goal_value);
+  // Off by default: the paper's terminal value.
+  sorts::PlannerConfig plain;
+  plain.max_iterations = 300;
+  sorts::MctsPlanner p2(plain, L(), A(), m.value, m.reference, m.intent);
+  const sorts::Decision d2 = p2.plan(single(on_final_08(1, 600.0, true)));
+  EXPECT_NEAR(d2.top.front().q, plain.goal_value, 1e-6);
+  sorts::PlannerConfig bad;
+  bad.goal_short_final_fraction = 1.5;
+  EXPECT_THROW(sorts::MctsPlanner(bad, L(), A(), m.value, m.reference, m.intent), std::invalid_argument);
+}
+
 // An aircraft rolling out on runway 08 (landed 5 s ago) keeps it occupied
 // for the airport's occupancy time: the ego 600 m out, whose first move
 // would land, finds every landing in that time a runway conflict (worth

@@ -43,6 +43,8 @@ TEST(PlannerConfigYaml, CommittedFileHoldsTheDefaults) {
   EXPECT_NEAR(c.reuse_heading_tolerance, d.reuse_heading_tolerance, 1e-12);
   EXPECT_EQ(c.node_capacity, d.node_capacity);
   EXPECT_EQ(c.goal_value, d.goal_value);
+  EXPECT_EQ(c.goal_full_final, d.goal_full_final);
+  EXPECT_EQ(c.goal_short_final_fraction, d.goal_short_final_fraction);
   EXPECT_EQ(c.collision_value, d.collision_value);
   EXPECT_EQ(c.boundary_value, d.boundary_value);
   const sorts::BaselineConfig b = sorts::load_baseline_config(kFile);

@@ -72,12 +72,22 @@ class EpisodeManager:
                   "budget": self.budget, "separation_margin_m": self.separation_margin,
                   "humans": self.humans, "human_profile": self.human_profile,
                   # The simulator's, as roslaunch set it before any node started.
-                  "decision_period_s": float(p("/flight_sim/decision_period", 10.0))}
+                  "decision_period_s": float(p("/flight_sim/decision_period", 10.0)),
+                  # Which constants file the planners read ("" for the package's own).
+                  "planner_config": self.planner_config_name(str(p("~planner_config", "")))}
         self.store = results.ResultStore(self.out, config)
 
         self.sim = sim_episode.SimulatorClient(bool(p("~wait_for_intent", False)),
                                                int(p("~wait_for_planners", self.agents)), self.wall_limit,
                                                self.planner_ns, int(p("~planner_failure_decisions", 3)))
+
+    @staticmethod
+    def planner_config_name(path):
+        """The planners' constants file as config.json records it: "" for
+        the package's config/planner.yaml, else its absolute path."""
+        if not path or os.path.realpath(path) == os.path.realpath(config_path("planner.yaml")):
+            return ""
+        return os.path.realpath(path)
 
     # ---- one episode -------------------------------------------------------------------
     def scenario(self, index):

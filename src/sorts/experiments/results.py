@@ -34,7 +34,8 @@ HUMAN_INTEGER = {"episode", "seed", "agents", "aircraft", "go_arounds", "go_arou
 # folder written before an argument existed meant by it.
 CONFIG_KEYS = {"agents": None, "planner": None, "seed": None, "scenario": None, "separation_m": None,
                "runway": None, "compass": None, "max_episode_s": None, "budget": None, "separation_margin_m": None,
-               "humans": 0, "human_profile": "average", "decision_period_s": 10.0}
+               "humans": 0, "human_profile": "average", "decision_period_s": 10.0,
+               "planner_config": ""}
 
 
 def read_rows(path, columns, numeric, integer):
