@@ -10,6 +10,6 @@
 * ``report``              the paper's self-play table and figures
 
 Imports: everything below it (``sorts.viz``, ``sorts.sim``, ``sorts.intent``,
-``sorts.maps``, ``sorts.traffic``, the package face); only ``sorts.commands``
-imports it.
+``sorts.pilot``, ``sorts.maps``, ``sorts.traffic``, the package face); only
+``sorts.study`` and ``sorts.commands`` import it.
 """

@@ -5,11 +5,10 @@
 * ``questionnaire`` the ten statements asked at a terminal, and the rating
   model of a pilot-model participant
 * ``batch``         a study of pilot-model participants, session by session (roslaunch jobs)
-
-* ``records``    trials.csv, one row per participant x trial (the
+* ``records``       trials.csv, one row per participant x trial (the
   questionnaire's ten ratings and the objective measures), append-only
-* ``synthetic``  a study folder with known effects, for tests and demos
-* ``analysis``   the paper's analysis with pingouin: repeated-measures
+* ``synthetic``     a study folder with known effects, for tests and demos
+* ``analysis``      the paper's analysis with pingouin: repeated-measures
   correlations, navigation and safety scores, repeated-measures ANOVA with
   post-hoc tests, box plots
 
