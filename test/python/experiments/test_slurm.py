@@ -75,7 +75,8 @@ def slurm_cluster(tmp_path):
         "AccountingStorageType=accounting_storage/none",
         "NodeName=%s NodeAddr=127.0.0.1 CPUs=%d RealMemory=1000 State=UNKNOWN" % (host, os.cpu_count() or 2),
         "PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP", ""]))
-    env = dict(os.environ, SLURM_CONF=str(conf))
+    # The daemons live in /usr/sbin, which a user's PATH need not hold (_why_not accepts them there).
+    env = dict(os.environ, SLURM_CONF=str(conf), PATH=os.environ.get("PATH", "") + ":/usr/sbin:/sbin")
     procs = [subprocess.Popen(["munged", "-F", "-f", "--key-file=%s" % key, "--socket=%s" % sock,
                                "--pid-file=%s" % (base / "munge" / "munged.pid"),
                                "--log-file=%s" % (base / "munge" / "munged.log"),
