@@ -267,14 +267,16 @@ class EpisodeJudge:
             for j in range(i + 1, len(live)):
                 a, b = live[i], live[j]
                 d = self._closest_since_last_picture(a, b)
-                if d < self.separation and not self.separation_ends_flight:
-                    pair = (min(a["id"], b["id"]), max(a["id"], b["id"]))
-                    if pair not in self._losing:
-                        self.separation_losses.append((t, pair[0], pair[1], d))
-                    losing.add(pair)
-                elif d < self.separation:
+                if d >= self.separation:
+                    continue
+                if self.separation_ends_flight:
                     for me, other in ((a, b), (b, a)):
                         decide(me["id"], "loss_of_separation", "%.0f m from aircraft %d" % (d, other["id"]))
+                    continue
+                pair = (min(a["id"], b["id"]), max(a["id"], b["id"]))
+                if pair not in self._losing:
+                    self.separation_losses.append((t, pair[0], pair[1], d))
+                losing.add(pair)
         self.previous = {s["id"]: (t, s["position"][0], s["position"][1]) for s in live}
         self._losing = losing
         occupants = [(s["id"], float(s["position"][0]), float(s["position"][1])) for s in on_runway]

@@ -111,9 +111,10 @@ class EpisodeManager:
                 "runway": spec.runway, "profile": self.human_profile, "seed": self.pilot_seed(spec, index)})
         judge = episode.EpisodeJudge(self.airport, sc, self.separation, self.max_episode)
         seed = episode.episode_seed(self.seed, index)
-        last_t = self.sim.fly(sc, seed, judge, self.store.episode_path(index, ".lcm"), "episode %d" % index)
-        if last_t is None:
+        flown = self.sim.fly(sc, seed, judge, self.store.episode_path(index, ".lcm"), "episode %d" % index)
+        if flown is None:
             return None  # interrupted: this episode is run again on resume
+        last_t, wall = flown
         rows = judge.rows({s.id: self.reference(s) for s in sc.autonomous()}, dict(self.sim.latencies),
                           dict(self.sim.fallbacks))
         for r in rows:
@@ -128,7 +129,7 @@ class EpisodeManager:
         for r in humans:
             r.update(episode=index, seed=episode.episode_seed(self.seed, index), scenario=sc.name,
                      planner=self.planner, agents=len(sc.autonomous()))
-        return rows, humans, last_t, self.sim.wall_s
+        return rows, humans, last_t, wall
 
     def pilot_seed(self, spec, index):
         """Which pilot flies a human aircraft: a random scenario's are new
@@ -155,21 +156,9 @@ class EpisodeManager:
         return out
 
     def plot(self, index, sc, judge):
-        from sorts.viz import plots
-
-        roles = {a.id: a.role for a in sc.aircraft}
-        tracks = {}
-        for i, samples in judge.tracks.items():
-            if samples:
-                arr = np.array(samples)
-                tracks[i] = (arr[:, 0], arr[:, 1:4], roles.get(i, 0))
-        events = [(t, outcome, i) for i, (outcome, t, _) in judge.outcome.items()]
         title = "episode %d (%s, %d aircraft): %s" % (index, self.planner, len(sc.autonomous()), ", ".join(
             "%d %s" % (i, o[0]) for i, o in sorted(judge.outcome.items())))
-        try:
-            plots.plot_tracks(self.airport, tracks, self.store.episode_path(index, ".png"), title, events)
-        except (ValueError, OSError) as e:
-            rospy.logwarn("episode %d: no plot: %s", index, e)
+        sim_episode.plot(self.airport, sc, judge, self.store.episode_path(index, ".png"), title)
 
     # ---- the run -----------------------------------------------------------------------
     def run(self):

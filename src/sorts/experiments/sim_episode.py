@@ -28,6 +28,7 @@ import collections
 import queue
 import time
 
+import numpy as np
 import rosgraph
 import rospy
 from geometry_msgs.msg import Point
@@ -42,12 +43,26 @@ from sorts.viz import event_log
 ROLE_NAMES = {episode.AUTONOMOUS: "autonomous", episode.SCRIPTED: "scripted", episode.HUMAN: "human"}
 
 
+def plot(airport, sc, judge, png, title):
+    """The judged episode's tracks and outcomes (and losses of separation
+    the flights went on through) as a PNG; a warning, not an error, when it
+    cannot be drawn."""
+    from sorts.viz import plots
+
+    roles = {a.id: a.role for a in sc.aircraft}
+    tracks = {i: (np.array(s)[:, 0], np.array(s)[:, 1:4], roles.get(i)) for i, s in judge.tracks.items() if s}
+    events = [(t, outcome, i) for i, (outcome, t, _) in judge.outcome.items()]
+    events += [(t, "separation_lost", a) for t, a, _, _ in judge.separation_losses]
+    try:
+        plots.plot_tracks(airport, tracks, png, title, events)
+    except (ValueError, OSError) as e:
+        rospy.logwarn("no plot %s: %s", png, e)
+
+
 def wait_for_commanders(count, timeout=120.0):
     """Until `count` nodes publish /aircraft_command and listen to /traffic
     (planners, the pilot model): an episode must not start before them, or
     its first decisions would differ from run to run."""
-    import rosgraph
-
     master = rosgraph.Master(rospy.get_name())
     deadline = time.monotonic() + timeout
     while count > 0 and not rospy.is_shutdown():
@@ -88,7 +103,6 @@ class SimulatorClient:
             rospy.wait_for_service(name, timeout=60.0)
         if wait_for_intent:
             rospy.wait_for_service("/intent/query", timeout=120.0)
-        wait_for_commanders(commanders)
         self.reset = rospy.ServiceProxy("/flight_sim/reset", ResetSimulation)
         self.spawn = rospy.ServiceProxy("/flight_sim/spawn", SpawnAircraft)
         self.remove = rospy.ServiceProxy("/flight_sim/remove", RemoveAircraft)
@@ -131,8 +145,9 @@ class SimulatorClient:
     # ---- one episode -------------------------------------------------------------------
     def fly(self, sc, seed, judge, log_path, name="episode"):
         """Fly scenario `sc` to the end under `judge`, the LCM log to
-        `log_path`. Returns the last picture's sim time, or None when ROS
-        shut down meanwhile (the episode is to be run again)."""
+        `log_path`. Returns (the last picture's sim time, wall seconds it
+        took), or None when ROS shut down meanwhile (the episode is to be
+        run again)."""
         self.go_arounds.clear()
         self.latencies.clear()
         self.fallbacks.clear()
@@ -201,8 +216,7 @@ class SimulatorClient:
         if rospy.is_shutdown():
             self.close_log()
             return None
-        self.wall_s = time.monotonic() - wall_start
-        return last_t
+        return last_t, time.monotonic() - wall_start
 
     def failed_planners(self, t, judge, planners, streaks, seen_misses):
         """At a decision picture: the aircraft whose planner died, was

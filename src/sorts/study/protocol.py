@@ -19,12 +19,12 @@ import zlib
 
 import numpy as np
 
+from sorts.experiments.episode import AUTONOMOUS, HUMAN
 from sorts.study import records
 
 SCENARIOS = ("N_S", "S_N", "N_W", "W_N", "S_W", "W_S")
 PARTICIPANT_ID = 0
 SECOND_PILOT_IDS = {"sorts": 1, "baseline": 2, "human": 3}
-AUTONOMOUS, HUMAN = 0, 2   # sorts.experiments.episode roles (AircraftSpec.role)
 
 
 def scenario_path(name_or_path, folder):

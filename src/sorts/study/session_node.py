@@ -29,8 +29,7 @@ import time
 import numpy as np
 import rospy
 
-from sorts.experiments import episode, metrics, pattern_conformance, results, sim_episode
-from sorts.experiments import disturbance
+from sorts.experiments import disturbance, episode, metrics, pattern_conformance, results, sim_episode
 from sorts.maps import airport as airport_model
 from sorts.maps import reference_paths
 from sorts.paths import config_path
@@ -87,6 +86,7 @@ class StudySession:
         self.order_seed = protocol.order_seed("%s/s%d" % (self.participant, self.session), self.study_seed)
         self.order = protocol.trial_order(self.order_seed)
         self.folder = os.path.join(self.study, "sessions", "%s_s%d" % (self.participant, self.session))
+        self._alone = None
         os.makedirs(self.folder, exist_ok=True)
         self.rater = questionnaire.RatingModel(
             protocol.pilot_seed(self.participant, self.study_seed, "ratings"),
@@ -126,6 +126,18 @@ class StudySession:
                 "runway": spec.runway, "profile": profile,
                 "seed": protocol.pilot_seed(self.participant, self.study_seed, who)})
 
+    def participant_alone(self, sc):
+        """A pilot-model participant flying the scenario alone (the same in
+        every trial of the session, so flown once); None for a person."""
+        if self.participant_input != "pilot_model":
+            return None
+        if self._alone is None:
+            spec = next(a for a in sc.aircraft if a.id == protocol.PARTICIPANT_ID)
+            self._alone = disturbance.fly_alone(self.airport, spec, self.profiles[self.participant_profile],
+                                                protocol.pilot_seed(self.participant, self.study_seed, "participant"),
+                                                sc.wind, max_time=self.max_trial)
+        return self._alone
+
     def observe(self, sc, judge, second):
         """The objective measures of the second pilot's flight, and what the
         participant saw of it (questionnaire.Observation)."""
@@ -141,14 +153,10 @@ class StudySession:
             approach = pattern_conformance.approach(self.airport, self.airport.runway_index(spec.runway),
                                                     track[:, 0], track[:, 1:4], entry=spec.entry)
         delay = None
-        participant = judge.specs[protocol.PARTICIPANT_ID]
         p_outcome = judge.outcome.get(protocol.PARTICIPANT_ID, ("timeout", None, ""))
-        if self.participant_input == "pilot_model":
-            alone = disturbance.fly_alone(self.airport, participant, self.profiles[self.participant_profile],
-                                          protocol.pilot_seed(self.participant, self.study_seed, "participant"),
-                                          sc.wind, max_time=self.max_trial)
-            if p_outcome[0] == "success" and alone.outcome == "success":
-                delay = (p_outcome[1] - judge.start_time) - alone.time_s
+        alone = self.participant_alone(sc)
+        if alone is not None and p_outcome[0] == "success" and alone.outcome == "success":
+            delay = (p_outcome[1] - judge.start_time) - alone.time_s
         closest = sep.get(second, {}).get("closest_approach_m")
         ls = sep.get(second, {}).get("time_below_d_s", 0.0)
         obs = questionnaire.Observation(
@@ -172,22 +180,25 @@ class StudySession:
         self.set_pilots(sc)
         if self.ratings == "terminal":
             # Blind: the participant learns only the trial's number, never who flies with them.
-            input("\nTrial %d of %d: press Enter to start, then fly to runway %s.\n" % (
-                number, len(self.order), self.scenario.aircraft[0].runway))
+            runway = next(a.runway for a in sc.aircraft if a.id == protocol.PARTICIPANT_ID)
+            input("\nTrial %d of %d: press Enter to start, then fly to runway %s.\n" % (number, len(self.order), runway))
         stem = os.path.join(self.folder, "trial%d" % number)
         started = time.strftime("%Y-%m-%dT%H:%M:%S%z")   # wall clock: when the participant flew it
         judge = episode.EpisodeJudge(self.airport, sc, self.separation, self.max_trial, separation_ends_flight=False)
-        seed = protocol.pilot_seed(self.participant, self.study_seed, "trial%d" % number) & 0x7FFFFFFF
-        last_t = self.sim.fly(sc, seed, judge, stem + ".lcm", "trial %d" % number)
-        if last_t is None:
+        seed = protocol.pilot_seed(self.participant, self.study_seed, "trial%d" % number)
+        flown = self.sim.fly(sc, seed, judge, stem + ".lcm", "trial %d" % number)
+        if flown is None:
             return None
+        last_t = flown[0]
         row, obs = self.observe(sc, judge, second)
         self.sim.event(last_t, "trial_end", -1, "%s: second pilot %s" % (self.scenario_name, row["outcome"]))
         self.sim.close_log()
         roles = {a.id: a.role for a in sc.aircraft}
         whole = {i: judge.tracks.get(i, []) + judge.rollouts.get(i, []) for i in set(judge.tracks) | set(judge.rollouts)}
         results.write_tracks_csv(stem + "_tracks.csv", number, whole, roles)
-        self.plot(stem + ".png", number, sc, judge)
+        sim_episode.plot(self.airport, sc, judge, stem + ".png", "%s %s, trial %d: %s" % (
+            self.participant, self.scenario_name, number,
+            ", ".join("%d %s" % (i, o[0]) for i, o in sorted(judge.outcome.items()))))
         ratings = self.rater.rate(obs) if self.ratings == "model" else questionnaire.ask(
             sys.stdin.readline, lambda text: (sys.stdout.write(text), sys.stdout.flush()))
         row.update(ratings)
@@ -196,20 +207,6 @@ class StudySession:
                    rated_by="pilot_model" if self.ratings == "model" else "person",
                    started=started)
         return row
-
-    def plot(self, png, number, sc, judge):
-        from sorts.viz import plots
-
-        roles = {a.id: a.role for a in sc.aircraft}
-        tracks = {i: (np.array(s)[:, 0], np.array(s)[:, 1:4], roles.get(i)) for i, s in judge.tracks.items() if s}
-        events = [(t, outcome, i) for i, (outcome, t, _) in judge.outcome.items()]
-        events += [(t, "separation_lost", a) for t, a, _, _ in judge.separation_losses]
-        title = "%s %s, trial %d: %s" % (self.participant, self.scenario_name, number, ", ".join(
-            "%d %s" % (i, o[0]) for i, o in sorted(judge.outcome.items())))
-        try:
-            plots.plot_tracks(self.airport, tracks, png, title, events)
-        except (ValueError, OSError) as e:
-            rospy.logwarn("user_study: no plot of trial %d: %s", number, e)
 
     def run(self):
         print("user_study: participant %s, session %d, scenario %s, %d trials (order seed %d) -> %s" % (
