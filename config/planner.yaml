@@ -21,7 +21,7 @@ planner:
   reuse_heading_tolerance_deg: 20.0
   node_capacity: 0                # 0: from the budget
   goal_value: 2.0                 # above every cost-map value (those are in [0, 1])
-  goal_full_final_m: 0.0          # > 0: landings from a shorter established final are worth less (#14); 0: off
+  goal_full_final_m: 1200.0       # landings from a shorter established final are worth less (#14, paired seeds in the README); 0: off (the paper)
   goal_short_final_fraction: 0.5  # ... a 1/4-mile final's landing is worth this share of goal_value
   collision_value: -1.0
   boundary_value: -1.0

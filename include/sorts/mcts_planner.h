@@ -113,7 +113,7 @@ struct PlannerConfig {
   // of it, linearly between: a tree that sees a short-final landing no longer
   // prefers it by the whole goal_value to flying the pattern on. 0: every
   // landing is worth goal_value (the paper's terminal value).
-  double goal_full_final = 0.0;               // [m]
+  double goal_full_final = 1200.0;            // [m]; the default since #14 measured it (README)
   double goal_short_final_fraction = 0.5;     // in [0, 1]
   double collision_value = -1.0;  // also the value a virtual-loss visit counts as
   double boundary_value = -1.0;

@@ -252,6 +252,7 @@ TEST(MctsPlanner, LandsFromAnEstablishedFinal) {
   Models m;
   sorts::PlannerConfig c;
   c.max_iterations = 300;
+  c.goal_full_final = 0.0;  // the paper's flat terminal value: every landing is worth goal_value
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
   // 600 m out on runway 08's centreline on the 3 deg glide path, established
   // over its 11 s of history (410 m): one primitive crosses the threshold.
@@ -285,9 +286,10 @@ TEST(MctsPlanner, ALandingIsWorthItsEstablishedFinal) {
   EXPECT_NEAR(t.values(child)[0], expected, 1e-4);
   EXPECT_LT(t.values(child)[0], c.goal_value);        // a ~1 km final is not a full one
   EXPECT_GT(t.values(child)[0], 0.5 * c.goal_value);
-  // Off by default: the paper's terminal value.
+  // Off (0): the paper's terminal value.
   sorts::PlannerConfig plain;
   plain.max_iterations = 300;
+  plain.goal_full_final = 0.0;
   sorts::MctsPlanner p2(plain, L(), A(), m.value, m.reference, m.intent);
   const sorts::Decision d2 = p2.plan(single(on_final_08(1, 600.0, true)));
   EXPECT_NEAR(d2.top.front().q, plain.goal_value, 1e-6);
@@ -797,6 +799,7 @@ TEST(MctsPlanner, AnotherTreeAircraftThatLandsStopsMoving) {
   Models m;
   sorts::PlannerConfig c;
   c.max_iterations = 300;
+  c.goal_full_final = 0.0;  // a landing's value is then exactly goal_value
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
   sorts::Situation s;
   s.agents.push_back(fixtures::straight_agent(1, {-2000, 3000, 700}, 0.0, 50.0, 0, true));
