@@ -26,7 +26,7 @@ def _cmd_intent_eval(args):
 
     import torch
 
-    from sorts.maps import airport
+    from sorts.maps import airport, primitives
     from sorts.intent import evaluate, predictors, windows
 
     torch.set_num_threads(max(1, args.threads))
@@ -42,13 +42,16 @@ def _cmd_intent_eval(args):
     if len(win) == 0:
         raise ValueError("%s: no track is long enough for a window (%d s history + %d s future)"
                          % (args.tracks, h, predictor.horizon))
-    result = evaluate.evaluate(predictor, win, seed=args.seed)
+    result = evaluate.evaluate(predictor, win, seed=args.seed, library=primitives.load_library())
     if args.json:
         print(json.dumps(result))
     else:
         print("%d windows from %s" % (result["windows"], args.tracks))
         for name in ("model", "constant_velocity"):
             print("  %-17s " % name + "  ".join("%s %.1f m" % kv for kv in result[name].items()))
+        print("  p_theta of the flown primitive (nll nats, top-1 / top-5 share):")
+        for name, r in result["p_theta"].items():
+            print("  %-17s nll %.2f  top1 %.3f  top5 %.3f" % (name, r["nll"], r["top1"], r["top5"]))
     return 0
 
 
@@ -76,7 +79,8 @@ def add_commands(sub):
     tr.add_argument("--threads", type=arguments.positive_int, help="override train.threads")
     tr.add_argument("--quiet", action="store_true", help="no progress output")
     tr.set_defaults(func=_cmd_intent_train)
-    ev = intent_sub.add_parser("eval", help="minADE/minFDE (K = 5, 20) of the model and of constant velocity")
+    ev = intent_sub.add_parser("eval", help="minADE/minFDE (K = 5, 20) and p_theta of the flown primitive (NLL,"
+                              " top-1/5) of the model, constant velocity and uniform")
     ev.add_argument("--tracks", required=True, help="a TrajAir folder (scene *.txt) or a folder of x_km,y_km,z_km CSV tracks")
     ev.add_argument("--checkpoint", help="model checkpoint (default: config/intent_model.pt)")
     ev.add_argument("--predictor", default="learned", help="learned, constant_velocity or package.module:Class")

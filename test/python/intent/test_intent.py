@@ -13,6 +13,7 @@ from sorts import cli
 from sorts.intent import action_probs, config as intent_config, evaluate, frames, goals, predictors, service
 from sorts.intent import train as intent_train
 from sorts.intent import windows as W
+from sorts.maps import primitives
 from sorts.paths import config_path
 
 torch.set_num_threads(1)
@@ -325,16 +326,61 @@ def test_intent_config_rejects_unknown_keys():
     assert intent_config.load().model.horizon == 20
 
 
-def test_eval_prints_one_json_object(tiny_data, capsys):
+def test_eval_prints_one_json_object(tiny_data, capsys, library):
     assert cli.main(["intent", "eval", "--tracks", os.path.join(tiny_data, "test"), "--json", "--threads", "1"]) == 0
     result = json.loads(capsys.readouterr().out)
-    assert set(result) == {"windows", "model", "constant_velocity"} and result["windows"] > 0
+    assert set(result) == {"windows", "model", "constant_velocity", "p_theta"} and result["windows"] > 0
+    assert set(result["p_theta"]) == {"model", "constant_velocity", "uniform"}
+    for r in result["p_theta"].values():
+        assert set(r) == {"nll", "top1", "top5"}
+        assert math.isfinite(r["nll"]) and r["nll"] > 0.0 and 0.0 <= r["top1"] <= r["top5"] <= 1.0
+    assert result["p_theta"]["uniform"]["nll"] == pytest.approx(math.log(library.size))
     keys = {"minADE_5", "minFDE_5", "minADE_20", "minFDE_20"}
     assert set(result["model"]) == keys and set(result["constant_velocity"]) == keys
     cv = result["constant_velocity"]
     assert cv["minADE_5"] == cv["minADE_20"] and cv["minFDE_5"] == cv["minFDE_20"]
     # Best of 20 is never worse than best of 5 of the same kind of samples.
     assert result["model"]["minFDE_20"] <= result["model"]["minFDE_5"] + 1e-9
+
+
+class _Oracle(predictors.Predictor):
+    """Predicts the windows' own futures (K copies): a perfect p_theta."""
+
+    def __init__(self, futures):
+        self.futures = torch.as_tensor(futures, dtype=torch.float64)
+
+    def predict(self, raw, num_samples, generator=None):
+        return self.futures.unsqueeze(1).expand(-1, num_samples, -1, -1)
+
+
+def _flown_windows(library, pids, heading=0.4, speed=80 * KT):
+    """One window per primitive id: 10 s straight and level at `speed`, then
+    that primitive flown for 20 s from "now" along the ground track."""
+    ego, fut = [], []
+    times = library.sample_times()
+    for pid in pids:
+        hist = straight((500.0, -300.0, 700.0), heading, speed)
+        placed, _ = library.place_all(*hist[-1], heading)
+        fut.append(np.stack([np.interp(np.arange(1, 21), times, placed[pid, a]) for a in range(3)], axis=-1))
+        ego.append(hist)
+    n = len(pids)
+    return W.Windows(np.asarray(ego, np.float32), np.zeros((n, 0, 10, 3), np.float32), np.zeros((n, 0), bool),
+                     np.full(n, goals.UNKNOWN, np.int64), np.zeros((n, 2), np.float32), np.asarray(fut, np.float32))
+
+
+def test_p_theta_scores_put_the_flown_primitive_first_for_a_perfect_predictor(library):
+    turns = [i for i in range(library.size) if abs(library.spec(i).bank) >= math.radians(20)][:6]
+    level = [i for i in range(library.size) if library.spec(i).bank == 0 and library.spec(i).vertical_rate == 0]
+    win = _flown_windows(library, turns + level[:2])
+    oracle = evaluate.p_theta_scores(_Oracle(win.future), win, library, samples=3)
+    assert oracle["top1"] == 1.0 and oracle["top5"] == 1.0
+    uniform = evaluate.uniform_scores(library.size)
+    assert oracle["nll"] < 0.5 * uniform["nll"]
+    # Constant velocity flies straight on: it misses every turn, and a turn it
+    # puts nearly no mass on costs it more than uniform p_theta would.
+    turning = _flown_windows(library, turns)
+    cv = evaluate.p_theta_scores(predictors.ConstantVelocityPredictor(), turning, library)
+    assert cv["top5"] == 0.0 and cv["nll"] > uniform["nll"]
 
 
 def test_eval_refuses_a_folder_without_tracks(tmp_path, capsys):
@@ -351,6 +397,11 @@ def test_model_beats_constant_velocity_on_the_real_tracks(kbtp, learned):
         pytest.skip("shared reference tracks not found (../shared/reference or $SORTS_REFERENCE_DIR)")
     win, files = W.csv_windows(kbtp, folder, learned.history_length, learned.horizon, learned.neighbours, 10)
     assert len(files) == 32
-    result = evaluate.evaluate(learned, win)
+    result = evaluate.evaluate(learned, win, library=primitives.load_library())
     assert result["model"]["minFDE_20"] < 0.7 * result["constant_velocity"]["minFDE_20"]
     assert result["model"]["minADE_5"] < result["constant_velocity"]["minADE_5"]
+    # p_theta itself, what the planner uses (#17): the flown primitive is more
+    # likely under the model than under constant velocity or uniform.
+    p = result["p_theta"]
+    assert p["model"]["nll"] < p["constant_velocity"]["nll"] and p["model"]["nll"] < p["uniform"]["nll"]
+    assert p["model"]["top5"] > p["constant_velocity"]["top5"]
