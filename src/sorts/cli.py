@@ -1,6 +1,6 @@
 """The ``sorts`` command line (installed as .venv/bin/sorts by ``make setup``).
 
-    sorts primitives export FILE [--index FILE] [--config YAML]
+    sorts primitives export FILE [--index FILE] [--config YAML] [--order project|paper]
     sorts primitives compare [--reference DIR] [--json]
     sorts airport plot --out PNG
     sorts sim bench [--aircraft N ...] [--json]

@@ -11,9 +11,9 @@ def _cmd_primitives_export(args):
     from sorts.maps import primitives
 
     library = primitives.load_library(args.config)
-    primitives.write_library_text(library, args.file, args.index)
-    print("wrote %d primitives x %d samples to %s%s" % (
-        library.size, library.samples, args.file, (" and index " + args.index) if args.index else ""))
+    primitives.write_library_text(library, args.file, args.index, order=args.order)
+    print("wrote %d primitives x %d samples (%s order) to %s%s" % (
+        library.size, library.samples, args.order, args.file, (" and index " + args.index) if args.index else ""))
     return 0
 
 
@@ -81,6 +81,8 @@ def add_commands(sub):
     export.add_argument("file", type=arguments.output_file, help="library file (four lines per primitive)")
     export.add_argument("--index", type=arguments.output_file, help="also write the index file (one line per primitive)")
     export.add_argument("--config", help="primitives YAML (default: the package's config/primitives.yaml)")
+    export.add_argument("--order", choices=("project", "paper"), default="project",
+                        help="project: our ids and names (default); paper: the published file's order, ids and names")
     export.set_defaults(func=_cmd_primitives_export)
     compare = prim_sub.add_parser("compare", help="compare with a published library, sample by sample")
     compare.add_argument("--reference", help="folder holding primitives/traj_{lib,index}_0SI.txt"

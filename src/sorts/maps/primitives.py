@@ -46,19 +46,66 @@ def _row(values):
     return " ".join(repr(float(v)) for v in values) + " \n"
 
 
-def write_library_text(library, lib_path, index_path=None):
-    """Write the library in the published text format (see module docstring)."""
+# The published library's order (traj_index_0SI.txt of the paper's release),
+# a published fact restated as a rule so that the product needs no copy of
+# the file: straight and level at each airspeed; straight climbs and descents,
+# airspeed by airspeed, at +250, -250, +500, -500, +1000, -1000 ft/min; turns
+# level or climbing, airspeed by airspeed, vertical rate 0, 250, 500, 1000,
+# banks in PAPER_BANK_ORDER_DEG; then descending turns likewise at -250, -500,
+# -1000. Its names label negative banks "left" (in the body frame, y left,
+# a negative bank turns towards -y); they are kept as published so that a
+# plain diff lines up.
+PAPER_BANK_ORDER_DEG = (-15, 15, -30, 30, -2, 2, -7, 7)
+PAPER_STRAIGHT_VRATES_FPM = (250, -250, 500, -500, 1000, -1000)
+PAPER_TURN_VRATES_FPM = ((0, 250, 500, 1000), (-250, -500, -1000))
+_PAPER_BANK_WORDS = {2: "light", 7: "med", 15: "shallow", 30: "hard"}
+ORDERS = ("project", "paper")
+
+
+def _grid_key(spec):
+    return (round(spec.airspeed, 2), int(round(np.degrees(spec.bank))), int(round(spec.vertical_rate * FPM_PER_MPS)))
+
+
+def paper_order(library):
+    """[(our primitive id, published name)] in the published file's order;
+    ValueError when the library is not the paper's 4 x 9 x 7 grid."""
+    ids = {_grid_key(library.spec(i)): i for i in range(library.size)}
+    speeds = sorted({k[0] for k in ids})
+    sequence = [((v, 0, 0), "straight") for v in speeds]
+    sequence += [((v, 0, r), "climb" if r > 0 else "descent") for v in speeds for r in PAPER_STRAIGHT_VRATES_FPM]
+    for rates, word in zip(PAPER_TURN_VRATES_FPM, ("turn", "des")):
+        sequence += [((v, b, r), "%s_%s_%s" % ("left" if b < 0 else "right", word, _PAPER_BANK_WORDS[abs(b)]))
+                     for v in speeds for r in rates for b in PAPER_BANK_ORDER_DEG]
+    missing = [key for key, _ in sequence if key not in ids]
+    if len(speeds) != 4 or missing or len(sequence) != library.size:
+        raise ValueError("the paper's order needs the paper's grid (4 airspeeds x banks 0, +-2, +-7, +-15, +-30 deg"
+                         " x vertical rates 0, +-250, +-500, +-1000 ft/min); this library has %d primitives at %d"
+                         " airspeeds%s" % (library.size, len(speeds),
+                                           (", none at %s kt/deg/fpm" % (missing[0],)) if missing else ""))
+    return [(ids[key], name) for key, name in sequence]
+
+
+def write_library_text(library, lib_path, index_path=None, order="project"):
+    """Write the library in the published text format (see module docstring):
+    ``order`` "project" (our ids and names) or "paper" (the published file's
+    order, ids and names)."""
+    if order not in ORDERS:
+        raise ValueError("unknown order %r: use %s" % (order, " or ".join(ORDERS)))
+    if order == "paper":
+        rows = paper_order(library)
+    else:
+        rows = [(i, primitive_name(library.spec(i))) for i in range(library.size)]
     body = library.body_trajectories()
     with open(lib_path, "w") as out:
-        for i in range(library.size):
-            out.write("%d %s\n" % (i, primitive_name(library.spec(i))))
+        for n, (i, name) in enumerate(rows):
+            out.write("%d %s\n" % (n, name))
             for axis in range(3):
                 out.write(_row(body[i, axis]))
     if index_path:
         with open(index_path, "w") as out:
-            for i in range(library.size):
+            for n, (i, _) in enumerate(rows):
                 s = library.spec(i)
-                out.write("%d %r %r %r 0.0 0.0\n" % (i, s.airspeed, s.bank, s.vertical_rate * FPM_PER_MPS))
+                out.write("%d %r %r %r 0.0 0.0\n" % (n, s.airspeed, s.bank, s.vertical_rate * FPM_PER_MPS))
 
 
 def read_library_text(lib_path, index_path):

@@ -45,6 +45,42 @@ def test_export_round_trips(library, tmp_path):
     assert primitives.compare(library, str(lib_path), str(index_path))["max_difference_m"] == 0.0
 
 
+def test_paper_order_is_the_published_files_order(library, tmp_path):
+    order = primitives.paper_order(library)
+    assert sorted(i for i, _ in order) == list(range(library.size))      # a permutation of ours
+    specs = [library.spec(i) for i, _ in order]
+    # Straight and level at 60, 80, 100, 120 kt first; then straight climbs and descents.
+    assert [round(s.airspeed * 3600 / 1852) for s in specs[:4]] == [60, 80, 100, 120]
+    assert all(s.bank == 0 and s.vertical_rate == 0 for s in specs[:4])
+    assert order[4][1] == "climb" and order[5][1] == "descent" and specs[5].vertical_rate < 0
+    # 28: the first turn, 60 kt, -15 deg, level, named as published.
+    assert order[28][1] == "left_turn_shallow" and round(np.degrees(specs[28].bank)) == -15
+    assert specs[28].vertical_rate == 0 and round(specs[28].airspeed * 3600 / 1852) == 60
+    assert order[156][1] == "left_des_shallow" and specs[156].vertical_rate < 0
+    lib_path, index_path = tmp_path / "lib.txt", tmp_path / "index.txt"
+    primitives.write_library_text(library, str(lib_path), str(index_path), order="paper")
+    assert primitives.compare(library, str(lib_path), str(index_path))["max_difference_m"] == 0.0
+    with pytest.raises(ValueError, match="unknown order"):
+        primitives.write_library_text(library, str(lib_path), order="alphabetical")
+
+
+def test_paper_order_lines_up_with_the_published_files(library, reference_primitives, tmp_path):
+    lib_path, index_path = tmp_path / "lib.txt", tmp_path / "index.txt"
+    primitives.write_library_text(library, str(lib_path), str(index_path), order="paper")
+    ref_lib, ref_index = reference_primitives
+    mine, theirs = index_path.read_text().split("\n"), open(ref_index).read().split("\n")
+    mine, theirs = [m.split() for m in mine if m], [t.split() for t in theirs if t]
+    assert len(mine) == len(theirs) == 252
+    for m, t in zip(mine, theirs):
+        assert m[0] == t[0]
+        np.testing.assert_allclose([float(v) for v in m[1:4]], [float(v) for v in t[1:4]], atol=1e-3)
+    headers = lambda path: [line for k, line in enumerate(open(path).read().split("\n")) if k % 4 == 0 and line]
+    assert headers(lib_path) == headers(ref_lib)          # ids and names, line for line
+    _, ours, _ = primitives.read_library_text(str(lib_path), str(index_path))
+    _, published, _ = primitives.read_library_text(ref_lib, ref_index)
+    assert np.abs(ours - published).max() < 1.0           # sample by sample, in the same order
+
+
 def test_agrees_with_the_published_library(library, reference_primitives):
     result = primitives.compare(library, *reference_primitives)
     print("largest difference to the published library: %.3f m" % result["max_difference_m"])
