@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """rostest node: the planner uses the intent service while it runs; once the
 service is killed, every decision falls back to p_theta uniform (the
-telemetry's fallback counter grows) and the aircraft keeps getting commands."""
+telemetry's fallback counter grows) and the aircraft keeps getting commands;
+once a new service process is up, the planner reconnects and uses it again."""
 import unittest
 
 import rosnode
+import roslaunch
 import rospy
 import rostest
 from recording import Recording
@@ -55,6 +57,27 @@ class IntentFallback(Recording, unittest.TestCase):
         stamps = [c.decision_stamp.to_sec() for c in commands]
         self.assertEqual(stamps, sorted(stamps))
         self.assertEqual(len(stamps), len(set(stamps)))
+
+        # The service comes back (a new process, the real model): the planner
+        # reconnects at a later decision and stops counting fallbacks.
+        # roslaunch's API resolves the node as the .test file does (rosrun
+        # would find the script in both the devel and the install space here).
+        launch = roslaunch.scriptapi.ROSLaunch()
+        launch.start()
+        self.addCleanup(launch.stop)
+        service = launch.launch(roslaunch.core.Node("sorts", "intent_service", name="intent_service",
+                                                    output="screen"))
+        with self.lock:
+            n_back = len(self.telemetry)
+
+        def reconnected():
+            later = self.telemetry[n_back:]
+            return len(later) >= 3 and all(t.intent_fallbacks == later[-1].intent_fallbacks and t.intent_calls > 0
+                                           for t in later[-3:])
+        self.wait_for("decisions with the restarted service", reconnected, timeout=150.0)
+        self.assertTrue(service.is_alive(), "the restarted intent service exited")
+        with self.lock:
+            self.assertGreaterEqual(self.telemetry[-1].intent_fallbacks, counts[-1])   # the count is kept
 
 
 if __name__ == "__main__":

@@ -7,7 +7,8 @@ depends on the node's mover's recent track: level flight and gentle banks are
 likelier, and a little more so the vertical rate closest to the track's climb
 or descent (kept weak so that it does not feed back into endless climbs).
 ~num_primitives (252) and ~rates (7, vertical rates per airspeed/bank) fix the
-library layout; ~delay_s delays every answer (for deadline tests); ~service
+library layout; ~delay_s delays every answer (for deadline tests; read at
+each call, so a test can make the service slow and fast again); ~service
 names the service (default /intent/query)."""
 import math
 import time
@@ -48,8 +49,9 @@ class FixtureIntent:
         return [x / total for x in w]
 
     def on_query(self, req):
-        if self.delay > 0.0:
-            time.sleep(self.delay)
+        delay = float(rospy.get_param("~delay_s", self.delay))
+        if delay > 0.0:
+            time.sleep(delay)
         out = []
         for k, node in enumerate(req.nodes):
             if node.num_agents < 1 or node.num_steps < 1 or not 0 <= node.ego_index < node.num_agents:
