@@ -16,11 +16,13 @@
   <arg name="paced_humans" default="false" doc="lockstep: human aircraft answer every picture (the pilot model flies them)"/>
   <arg name="max_sim_time" default="0.0" doc="stop after this many sim seconds (0: run until shut down)"/>
   <arg name="use_sim_time" default="true" doc="other nodes follow /clock"/>
+  <arg name="respawn" default="false" doc="restart the simulator should it die (self-play and the study fly the episode again); false: the launch ends with it"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <include file="$(find sorts)/launch/airport.launch"/>
 
-  <node pkg="sorts" type="flight_sim" name="flight_sim" output="screen" required="true">
+  <node pkg="sorts" type="flight_sim" name="flight_sim" output="screen"
+        required="$(eval not respawn)" respawn="$(arg respawn)">
     <param name="clock_mode" value="$(arg clock_mode)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="rate" value="$(arg rate)"/>

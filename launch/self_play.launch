@@ -32,6 +32,7 @@
 
   <include file="$(find sorts)/launch/flight_sim.launch">
     <arg name="clock_mode" value="lockstep"/>
+    <arg name="respawn" value="true"/>
     <arg name="decision_deadline" value="$(arg decision_deadline)"/>
     <arg name="decision_period" value="$(arg decision_period)"/>
     <arg name="wait_for_judge" value="true"/>

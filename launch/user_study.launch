@@ -47,6 +47,7 @@
 
   <!-- A person flies in real time; the pilot model in lockstep, every picture answered. -->
   <include file="$(find sorts)/launch/flight_sim.launch">
+    <arg name="respawn" value="true"/>
     <arg name="clock_mode" value="$(eval 'realtime' if person or second_human == 'person' else 'lockstep')"/>
     <arg name="rate" value="$(eval 5.0 if person or second_human == 'person' else 1.0)"/>
     <arg name="decision_deadline" value="$(arg decision_deadline)"/>

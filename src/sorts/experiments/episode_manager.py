@@ -6,7 +6,9 @@ episode index, or a scenario YAML), tells each planner its goal (rosparams
 ~planner_namespace % aircraft id, default /planner_<id>/sorts_planner, which
 the planner node re-reads at every decision), flies it in the simulator
 (``sim_episode.SimulatorClient``: reset, spawn, release, judge every
-picture, roll out the landed, remove the failed), and writes the episode's rows,
+picture, roll out the landed, remove the failed; flown again from its start
+should the simulator restart during it, noted in interrupted.csv), and
+writes the episode's rows,
 tracks (CSV), LCM log and PNG, and updates metrics.json. With ~humans K
 (self_play humans:=K) each episode also has K human aircraft flown by the
 pilot_model node (their runway, profile and seed set under
@@ -109,12 +111,14 @@ class EpisodeManager:
         for spec in sc.humans():
             rospy.set_param("%s/aircraft_%d" % (self.pilot_ns, spec.id), {
                 "runway": spec.runway, "profile": self.human_profile, "seed": self.pilot_seed(spec, index)})
-        judge = episode.EpisodeJudge(self.airport, sc, self.separation, self.max_episode)
         seed = episode.episode_seed(self.seed, index)
-        flown = self.sim.fly(sc, seed, judge, self.store.episode_path(index, ".lcm"), "episode %d" % index)
+        flown = self.sim.fly_episode(
+            sc, seed, lambda: episode.EpisodeJudge(self.airport, sc, self.separation, self.max_episode),
+            self.store.episode_path(index, ".lcm"), "episode %d" % index,
+            interrupted=lambda attempt, why: self.store.add_interruption(index, attempt, why))
         if flown is None:
-            return None  # interrupted: this episode is run again on resume
-        last_t, wall = flown
+            return None  # ROS shut down: this episode is run again on resume
+        judge, last_t, wall = flown
         rows = judge.rows({s.id: self.reference(s) for s in sc.autonomous()}, dict(self.sim.latencies),
                           dict(self.sim.fallbacks))
         for r in rows:

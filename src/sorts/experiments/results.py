@@ -5,13 +5,15 @@ aircraft per episode: outcome and disturbance, HUMAN_COLUMNS), the
 episodes/ folder (tracks CSV, LCM log, PNG per episode) and metrics.json
 (aggregates with 95 % intervals). Re-opening a folder continues where a run
 stopped: finished episodes are kept and skipped, an unfinished one is run
-again from its start."""
+again from its start. interrupted.csv (INTERRUPTED_COLUMNS) lists each time
+an episode was interrupted by a simulator restart and flown again."""
 
 import collections
 import csv
 import glob
 import json
 import os
+import time
 
 import numpy as np
 
@@ -30,6 +32,7 @@ HUMAN_COLUMNS = ["episode", "seed", "scenario", "planner", "agents", "aircraft",
 HUMAN_NUMERIC = {"time_s", "distance_m", "closest_approach_m", "alone_time_s", "alone_distance_m", "delay_s",
                  "extra_distance_m"}
 HUMAN_INTEGER = {"episode", "seed", "agents", "aircraft", "go_arounds", "go_arounds_alone", "go_arounds_caused"}
+INTERRUPTED_COLUMNS = ["episode", "attempt", "wall_time", "reason"]
 # Arguments a resumed run must share with the one it continues, and what a
 # folder written before an argument existed meant by it.
 CONFIG_KEYS = {"agents": None, "planner": None, "seed": None, "scenario": None, "separation_m": None,
@@ -143,6 +146,19 @@ class ResultStore:
             f.flush()
             os.fsync(f.fileno())
         self.rows.extend(rows)
+
+    def add_interruption(self, episode, attempt, reason):
+        """Note that an episode's attempt was interrupted (it is flown again)."""
+        path = os.path.join(self.folder, "interrupted.csv")
+        new = not os.path.isfile(path)
+        with open(path, "a", newline="") as f:
+            writer = csv.DictWriter(f, INTERRUPTED_COLUMNS)
+            if new:
+                writer.writeheader()
+            writer.writerow({"episode": episode, "attempt": attempt, "reason": reason,
+                             "wall_time": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
+            f.flush()
+            os.fsync(f.fileno())
 
     def metrics(self):
         """metrics.json's content for every row so far (written atomically)."""

@@ -22,11 +22,19 @@ decided ``planner_failed`` and leaves the episode (the simulator had held
 its last command meanwhile); the others fly on. A planner that roslaunch
 respawns (self_play.launch does) flies again from the next episode, which
 waits for every planner before it starts.
+
+A simulator that restarts mid-episode (roslaunch respawns it in self-play
+and the user study) interrupts the episode: ``fly`` raises
+``SimulatorRestarted`` as soon as the node registered as /flight_sim is
+another one (or a service call fails because it is gone), and
+``fly_episode`` waits for the new simulator and flies the episode again from
+its start, with a fresh judge, reporting each interruption to its caller.
 """
 
 import collections
 import queue
 import time
+import xmlrpc.client
 
 import numpy as np
 import rosgraph
@@ -57,6 +65,15 @@ def plot(airport, sc, judge, png, title):
         plots.plot_tracks(airport, tracks, png, title, events)
     except (ValueError, OSError) as e:
         rospy.logwarn("no plot %s: %s", png, e)
+
+
+SIMULATOR_NODE = "/flight_sim"
+SIMULATOR_SERVICES = ("/flight_sim/reset", "/flight_sim/spawn", "/flight_sim/remove", "/flight_sim/land",
+                      "/flight_sim/release")
+
+
+class SimulatorRestarted(RuntimeError):
+    """The simulator node died or was replaced during an episode."""
 
 
 def wait_for_commanders(count, timeout=120.0):
@@ -98,9 +115,8 @@ class SimulatorClient:
         rospy.Subscriber("/flight_sim/status", SimStatus, self.on_status, queue_size=10)
         self.events = rospy.Publisher("/sorts/events", Event, queue_size=100)
         self.judged = rospy.Publisher("/flight_sim/judged", Time, queue_size=1000)
-        for name in ("/flight_sim/reset", "/flight_sim/spawn", "/flight_sim/remove", "/flight_sim/land",
-                     "/flight_sim/release"):
-            rospy.wait_for_service(name, timeout=60.0)
+        self.simulator = None                              # the /flight_sim node's URI this episode
+        self.wait_for_simulator()
         if wait_for_intent:
             rospy.wait_for_service("/intent/query", timeout=120.0)
         self.reset = rospy.ServiceProxy("/flight_sim/reset", ResetSimulation)
@@ -108,6 +124,39 @@ class SimulatorClient:
         self.remove = rospy.ServiceProxy("/flight_sim/remove", RemoveAircraft)
         self.land = rospy.ServiceProxy("/flight_sim/land", LandAircraft)
         self.release = rospy.ServiceProxy("/flight_sim/release", Trigger)
+
+    def wait_for_simulator(self, timeout=60.0):
+        """Until the simulator's services are up (at start, or after a restart)."""
+        for name in SIMULATOR_SERVICES:
+            rospy.wait_for_service(name, timeout=timeout)
+
+    def node_uri(self, name):
+        try:
+            return self.master.lookupNode(name)
+        except (rosgraph.MasterError, OSError):
+            return None
+
+    def check_simulator(self, ping=False):
+        """SimulatorRestarted when /flight_sim is not this episode's node,
+        or (ping) when that node does not answer: the master keeps a dead
+        node's registration until another takes the name."""
+        now = self.node_uri(SIMULATOR_NODE)
+        if now != self.simulator:
+            raise SimulatorRestarted("the simulator node %s" % ("died" if now is None else "restarted"))
+        if ping:
+            try:
+                xmlrpc.client.ServerProxy(now).getPid(rospy.get_name())
+            except (OSError, xmlrpc.client.Error) as e:
+                raise SimulatorRestarted("the simulator node does not answer (%s)" % e) from None
+
+    def call(self, proxy, **request):
+        """A simulator service call; a failure because the simulator went
+        away is SimulatorRestarted."""
+        try:
+            return proxy(**request)
+        except rospy.ServiceException as e:
+            self.check_simulator()
+            raise RuntimeError("%s failed: %s" % (proxy.resolved_name, e)) from None
 
     # ---- telemetry ---------------------------------------------------------------------
     def on_decision(self, msg):
@@ -121,10 +170,7 @@ class SimulatorClient:
 
     def planner_node(self, ident):
         """The URI of the node registered as aircraft `ident`'s planner (None: none)."""
-        try:
-            return self.master.lookupNode(self.planner_ns % ident)
-        except (rosgraph.MasterError, OSError):
-            return None
+        return self.node_uri(self.planner_ns % ident)
 
     def on_event(self, msg):
         if msg.kind == "go_around":
@@ -143,11 +189,32 @@ class SimulatorClient:
             self.log.event(int(max(t, 0.0) * 1e6), kind, ident, text)
 
     # ---- one episode -------------------------------------------------------------------
+    def fly_episode(self, sc, seed, make_judge, log_path, name="episode", attempts=3, interrupted=None):
+        """``fly`` with a fresh judge (``make_judge()``), again from the start
+        when the simulator restarts during it (``interrupted(attempt,
+        reason)`` is told each time), at most `attempts` times. Returns
+        (judge, last sim time, wall seconds), or None when ROS shut down."""
+        for attempt in range(1, attempts + 1):
+            judge = make_judge()
+            try:
+                flown = self.fly(sc, seed, judge, log_path, name)
+            except SimulatorRestarted as e:
+                self.close_log()
+                rospy.logwarn("%s interrupted (attempt %d of %d): %s; flying it again from the start",
+                              name, attempt, attempts, e)
+                if interrupted is not None:
+                    interrupted(attempt, str(e))
+                self.wait_for_simulator(timeout=120.0)
+                continue
+            return None if flown is None else (judge,) + flown
+        raise RuntimeError("%s: the simulator restarted during each of %d attempts" % (name, attempts))
+
     def fly(self, sc, seed, judge, log_path, name="episode"):
         """Fly scenario `sc` to the end under `judge`, the LCM log to
         `log_path`. Returns (the last picture's sim time, wall seconds it
         took), or None when ROS shut down meanwhile (the episode is to be
-        run again)."""
+        run again); SimulatorRestarted when the simulator died or was
+        replaced meanwhile."""
         self.go_arounds.clear()
         self.latencies.clear()
         self.fallbacks.clear()
@@ -155,21 +222,24 @@ class SimulatorClient:
         planners = {a.id: self.planner_node(a.id) for a in sc.autonomous()}
         streaks = {i: 0 for i in planners}
         seen_misses = {i: 0 for i in planners}
-        reply = self.reset(wind=list(sc.wind), gust_std=0.0, seed=seed, hold=True)
+        self.simulator = self.node_uri(SIMULATOR_NODE)
+        if self.simulator is None:
+            raise SimulatorRestarted("no simulator node %s" % SIMULATOR_NODE)
+        reply = self.call(self.reset, wind=list(sc.wind), gust_std=0.0, seed=seed, hold=True)
         if not reply.ok:
             raise RuntimeError("simulator reset refused: %s" % reply.message)
         while not self.pictures.empty():  # pictures of the previous episode
             self.pictures.get_nowait()
         self.log = event_log.EventLogWriter(log_path)
         for spec in sc.aircraft:
-            reply = self.spawn(id=spec.id, role=spec.role, position=Point(*spec.position), heading=spec.heading,
-                               airspeed=spec.airspeed, script_file=spec.script_file,
-                               script_aircraft_id=spec.script_aircraft_id, script_time_offset=0.0)
+            reply = self.call(self.spawn, id=spec.id, role=spec.role, position=Point(*spec.position),
+                              heading=spec.heading, airspeed=spec.airspeed, script_file=spec.script_file,
+                              script_aircraft_id=spec.script_aircraft_id, script_time_offset=0.0)
             if not reply.ok:
                 raise RuntimeError("cannot spawn aircraft %d: %s" % (spec.id, reply.message))
             self.event(0.0, "spawn", spec.id, "%s -> runway %s via %s" % (ROLE_NAMES[spec.role], spec.runway,
                                                                           spec.entry))
-        reply = self.release()  # every aircraft starts at t = 0, whatever the spawns took
+        reply = self.call(self.release)  # every aircraft starts at t = 0, whatever the spawns took
         if not reply.success:
             raise RuntimeError("simulator release refused: %s" % reply.message)
 
@@ -177,14 +247,20 @@ class SimulatorClient:
         last_t = 0.0
         started = False  # the released episode's first picture (t = 0) seen
         losses = 0
+        checked = last_picture = wall_start
         while not judge.done() and not rospy.is_shutdown():
-            if time.monotonic() - wall_start > self.wall_limit:
+            now = time.monotonic()
+            if now - wall_start > self.wall_limit:
                 rospy.logwarn("%s: wall-clock limit %.0f s reached", name, self.wall_limit)
                 break
+            if now - checked >= 1.0:                  # one master lookup a wall second
+                self.check_simulator(ping=now - last_picture > 5.0)
+                checked = now
             try:
                 pic = self.pictures.get(timeout=1.0)
             except queue.Empty:
                 continue
+            last_picture = time.monotonic()
             t = pic.header.stamp.to_sec()
             # Anything before the released t = 0 picture is from before the reset
             # (afterwards the simulator publishes nothing of another episode).
@@ -211,7 +287,7 @@ class SimulatorClient:
         try:
             if not rospy.is_shutdown():
                 self.reset(wind=[], gust_std=0.0, seed=0, hold=True)
-        except (rospy.ServiceException, rospy.ROSInterruptException) as e:
+        except (rospy.ServiceException, rospy.ROSInterruptException) as e:   # the results stand
             rospy.logwarn("%s: could not hold the simulator after it: %s", name, e)
         if rospy.is_shutdown():
             self.close_log()
@@ -251,8 +327,8 @@ class SimulatorClient:
         other decided aircraft leaves the simulator."""
         if outcome == "success":
             runway = next(a.runway for a in sc.aircraft if a.id == ident)
-            reply = self.land(id=ident, runway=runway)
+            reply = self.call(self.land, id=ident, runway=runway)
             if reply.ok:
                 return
             rospy.logwarn("aircraft %d cannot roll out (%s); removing it", ident, reply.message)
-        self.remove(id=ident)
+        self.call(self.remove, id=ident)

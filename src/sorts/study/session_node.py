@@ -184,12 +184,17 @@ class StudySession:
             input("\nTrial %d of %d: press Enter to start, then fly to runway %s.\n" % (number, len(self.order), runway))
         stem = os.path.join(self.folder, "trial%d" % number)
         started = time.strftime("%Y-%m-%dT%H:%M:%S%z")   # wall clock: when the participant flew it
-        judge = episode.EpisodeJudge(self.airport, sc, self.separation, self.max_trial, separation_ends_flight=False)
         seed = protocol.pilot_seed(self.participant, self.study_seed, "trial%d" % number)
-        flown = self.sim.fly(sc, seed, judge, stem + ".lcm", "trial %d" % number)
+
+        def interrupted(attempt, why):
+            print("\nTrial %d was interrupted (%s); it starts again from the beginning." % (number, why), flush=True)
+        flown = self.sim.fly_episode(
+            sc, seed, lambda: episode.EpisodeJudge(self.airport, sc, self.separation, self.max_trial,
+                                                   separation_ends_flight=False),
+            stem + ".lcm", "trial %d" % number, interrupted=interrupted)
         if flown is None:
             return None
-        last_t = flown[0]
+        judge, last_t = flown[0], flown[1]
         row, obs = self.observe(sc, judge, second)
         self.sim.event(last_t, "trial_end", -1, "%s: second pilot %s" % (self.scenario_name, row["outcome"]))
         self.sim.close_log()
