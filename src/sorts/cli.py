@@ -9,6 +9,7 @@
     sorts experiments run --out DIR [--planners ...] [--agents ...] [--episodes N] [--workers K] [--shard i/n]
     sorts experiments merge DIR... --out DIR
     sorts report DIR... [--out FILE.md] [--real DIR]
+    sorts soak --out DIR [--episodes N] [--agents M] [--warmup N] [--port P] [--launch-arg NAME:=VALUE]
     sorts pilot pairs [--profiles NAME ...] [--pairs N] [--seed S] [--json]
     sorts refpaths build --tracks DIR --out FILE [--plot PNG]
     sorts refpaths show --paths FILE --out PNG

@@ -1,5 +1,5 @@
 """The self-play experiments and what reads them: `sorts experiments run | merge`,
-`sorts report`, `sorts replay`, `sorts demo`, and `sorts pilot pairs` (the
+`sorts report`, `sorts replay`, `sorts soak`, `sorts demo`, and `sorts pilot pairs` (the
 reactive pilot model with traffic of its own kind)."""
 
 import json
@@ -32,6 +32,31 @@ def _cmd_experiments_run(args):
     if failed:
         print("sorts: %d jobs failed: %s (see their roslaunch.log)" % (len(failed), ", ".join(failed)), file=sys.stderr)
     return 1 if failed or left else 0
+
+
+def _fmt(value, digits=0):
+    return "-" if value is None else "%.*f" % (digits, value)
+
+
+def _cmd_soak(args):
+    from sorts.experiments import soak
+
+    bad = [a for a in args.launch_arg if ":=" not in a]
+    if bad:
+        raise ValueError("--launch-arg takes NAME:=VALUE, not %s" % bad[0])
+    summary = soak.run(args.out, args.episodes, args.agents, planner=args.planner, seed=args.seed, port=args.port,
+                       launch_args=args.launch_arg, warmup=args.warmup)
+    print("soak: %d episodes; resident memory from episode %d to the last:" % (summary["episodes"],
+                                                                               summary["warmup_episodes"]))
+    for name, n in summary["nodes"].items():
+        print("  %-36s %8.1f -> %8.1f MB  %+6.1f %%  restarts %d" % (
+            name, n["rss_mb_after_warmup"], n["rss_mb_last"], n["growth_pct"], n["restarts"]))
+    print("  decision median %s -> %s ms; deadline misses %d, late answers %d, judge misses %d, intent fallbacks %d;"
+          " real-time factor %s" % (_fmt(summary["decision_ms_median_first"]), _fmt(summary["decision_ms_median_last"]),
+                                     summary["deadline_misses"], summary["late_answers"], summary["judge_misses"],
+                                     summary["intent_fallbacks"], _fmt(summary["real_time_factor_median"], 1)))
+    print("wrote %s/soak.json, memory.csv, episodes.csv" % args.out)
+    return 0
 
 
 def _cmd_experiments_merge(args):
@@ -172,6 +197,20 @@ def add_commands(sub):
     mrg.add_argument("dirs", nargs="+")
     mrg.add_argument("--out", required=True)
     mrg.set_defaults(func=_cmd_experiments_merge)
+
+    soak_p = sub.add_parser("soak", help="one long self-play run: each node's memory and the decision times per "
+                                         "episode, and their growth")
+    soak_p.add_argument("--out", required=True, help="new folder: soak.json, memory.csv, episodes.csv, run/")
+    soak_p.add_argument("--episodes", type=arguments.positive_int, default=200, help="episodes (default 200)")
+    soak_p.add_argument("--agents", type=arguments.positive_int, default=4, help="autonomous aircraft (default 4)")
+    soak_p.add_argument("--planner", default="sorts", choices=("sorts", "baseline"))
+    soak_p.add_argument("--seed", type=int, default=1)
+    soak_p.add_argument("--warmup", type=int, default=20,
+                        help="growth is measured from this episode on (default 20)")
+    soak_p.add_argument("--port", type=arguments.port, default=11511, help="the run's ROS master port (default 11511)")
+    soak_p.add_argument("--launch-arg", action="append", default=[], metavar="NAME:=VALUE",
+                        help="extra self_play.launch argument, repeatable")
+    soak_p.set_defaults(func=_cmd_soak)
 
     demo = sub.add_parser("demo", help="the package's main job with defaults (run by make demo)")
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")

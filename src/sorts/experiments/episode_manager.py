@@ -47,7 +47,7 @@ class EpisodeManager:
         self.episodes = int(p("~episodes", 10))
         self.first_episode = int(p("~first_episode", 0))  # a shard runs [first, first + episodes)
         self.seed = int(p("~seed", 1))
-        self.scenario_file = str(p("~scenario", ""))
+        self.scenario_file = self.from_launch_dir(str(p("~scenario", "")))
         self.runway = str(p("~runway", "26"))
         self.compass = bool(p("~compass", False))
         self.separation = float(p("~separation_m", 500.0))
@@ -60,10 +60,7 @@ class EpisodeManager:
         search = p(self.planner_ns % 0 + "/config/planner", {})
         self.budget = int(search.get("max_iterations", 0))
         self.separation_margin = float(search.get("separation_horizontal_m", self.separation)) - self.separation
-        # roslaunch starts nodes in $ROS_HOME; a relative out:= means the
-        # folder roslaunch was started from, which its PWD still names.
-        out = os.path.expanduser(str(p("~out", "out/self_play")))
-        self.out = out if os.path.isabs(out) else os.path.join(os.environ.get("PWD", os.getcwd()), out)
+        self.out = self.from_launch_dir(str(p("~out", "out/self_play")))
         self.airport = airport_model.from_rosparam(p("~airport_namespace", "/airport"))
         self.paths = reference_paths.load(str(p("~reference_paths", "") or config_path("reference_paths.csv")),
                                           self.airport)
@@ -82,6 +79,16 @@ class EpisodeManager:
         self.sim = sim_episode.SimulatorClient(bool(p("~wait_for_intent", False)),
                                                int(p("~wait_for_planners", self.agents)), self.wall_limit,
                                                self.planner_ns, int(p("~planner_failure_decisions", 3)))
+
+    @staticmethod
+    def from_launch_dir(path):
+        """roslaunch starts nodes in $ROS_HOME; a relative path (out:=,
+        scenario:=) means the folder roslaunch was started from, which its
+        PWD still names."""
+        if not path:
+            return path
+        path = os.path.expanduser(path)
+        return path if os.path.isabs(path) else os.path.join(os.environ.get("PWD", os.getcwd()), path)
 
     @staticmethod
     def planner_config_name(path):
