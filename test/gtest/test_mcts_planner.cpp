@@ -90,6 +90,61 @@ std::vector<int> first_move_conflicts(const sorts::SearchTree& t, const sorts::D
 
 }  // namespace
 
+// Neutral evaluators: every state worth the same, every successor as near
+// its reference; only p_theta tells the actions apart.
+struct FlatValue : sorts::ValueModel {
+  double value(const Eigen::Vector3d&, double, int) const override { return 0.5; }
+};
+struct FlatReference : sorts::ReferenceModel {
+  void distribution(const sorts::AgentKey&, const sorts::Pose&, const sorts::SuccessorTrajectories&,
+                    Eigen::Ref<Eigen::ArrayXd> out) const override {
+    out.setOnes();
+  }
+};
+// p_theta favouring the turns of one sign of bank (ten times the mass).
+struct TurnIntent : sorts::IntentModel {
+  explicit TurnIntent(double sign) : sign(sign) {}
+  double sign;
+  int history_length() const override { return 10; }
+  void predict(const sorts::IntentBatch& batch, Eigen::Ref<sorts::PrimitiveRows> out) override {
+    for (int a = 0; a < L().size(); ++a) {
+      const double w = sign * L().spec(a).bank > 0.0 ? 10.0 : 1.0;
+      for (int n = 0; n < batch.size(); ++n) out(n, a) = w;
+    }
+  }
+};
+
+// A decision follows p_theta when nothing else prefers one action: two
+// intent answers that favour opposite turns give decisions turning opposite
+// ways (a planner that ignored p_theta would decide alike both times).
+TEST(MctsPlanner, TheIntentPriorSteersTheDecision) {
+  FlatValue value;
+  FlatReference reference;
+  sorts::PlannerConfig c;
+  c.max_iterations = 400;
+  // Level, far from the field and the boundary: no terminal within the horizon.
+  const sorts::Situation s = single(fixtures::straight_agent(1, {0.0, -5000.0, A().pattern_altitude_msl()}, 0.0,
+                                                             u::knots(80), 0, true));
+  double banks[2];
+  for (int k = 0; k < 2; ++k) {
+    TurnIntent intent(k == 0 ? 1.0 : -1.0);
+    sorts::MctsPlanner planner(c, L(), A(), value, reference, intent);
+    const sorts::Decision d = planner.plan(s);
+    ASSERT_GE(d.primitive, 0);
+    banks[k] = L().spec(d.primitive).bank;
+    // The visits, too, go to the favoured turns.
+    int favoured = 0, total = 0;
+    for (int a = 0; a < L().size(); ++a) {
+      const int n = planner.tree().edges(0)[a].n;
+      total += n;
+      if ((k == 0 ? 1.0 : -1.0) * L().spec(a).bank > 0.0) favoured += n;
+    }
+    EXPECT_GT(favoured, total / 2) << "p_theta favouring bank sign " << (k == 0 ? "+" : "-");
+  }
+  EXPECT_GT(banks[0], 0.0);
+  EXPECT_LT(banks[1], 0.0);
+}
+
 TEST(MctsPlanner, ALeafsFirstValueIsItsValueModelValue) {
   Models m;
   sorts::PlannerConfig c;
