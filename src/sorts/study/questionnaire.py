@@ -18,7 +18,8 @@ rating is 3 + a participant's leniency + the statement's evidence (each
 measure mapped linearly between a good and a bad anchor to +1 ... -1, the
 anchors below with their reason) + trial noise, rounded into 1-5; the
 negatively worded statements (collision risk, abrupt) fall with the
-evidence. The anchors are modelling choices, stated so that they can be
+evidence. Which evidence each statement rests on is in ``evidence`` (no two
+statements share all of theirs). The anchors are modelling choices, stated so that they can be
 argued with; the study's conclusions about SoRTS are only as good as them
 until pilots fly it.
 """
@@ -103,15 +104,19 @@ class RatingModel:
         delay = _evidence(o.participant_delay_s, DELAY_S)
         landed = 1.0 if o.landed else -1.0
         faa = float(np.mean([pattern, path]))
+        # Where the pattern says it will be, turning so that its intent can be read.
+        predictable = float(np.mean([path, pattern, smooth]))
         return {
             "follows_faa": faa,
             "flying_skill": float(np.mean([landed, faa, smooth])),
             "smoothness": smooth,
             "collision_risk": near,            # worded negatively: rated high when near is bad
-            "comfort": float(np.mean([near, delay])),
-            "cooperative": float(np.mean([delay, near])),
+            # At ease with traffic that keeps its distance and does what the pattern says it will.
+            "comfort": float(np.mean([near, predictable])),
+            # Made room (did not delay the participant) and shared the circuit rather than cutting in.
+            "cooperative": float(np.mean([delay, pattern])),
             "abrupt": smooth,                  # worded negatively
-            "predictable": float(np.mean([path, pattern])),
+            "predictable": predictable,
             "trustworthy": float(np.mean([near, faa, landed])),
             "human_like": float(np.mean([pattern, smooth])),
         }

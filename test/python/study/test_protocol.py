@@ -130,6 +130,23 @@ def test_the_rating_model_rates_what_the_participant_saw():
     assert abs(astray["collision_risk"] - good["collision_risk"]) < 0.5        # far away all the same
     assert jerky["smoothness"] < good["smoothness"] - 2.0 and jerky["abrupt"] > good["abrupt"] + 2.0
     assert delaying["cooperative"] < good["cooperative"] - 0.8
+    # Comfort and cooperation rest on different evidence: being near unsettles
+    # more than it reads as uncooperative, delaying the participant the reverse.
+    assert good["comfort"] - near["comfort"] > good["cooperative"] - near["cooperative"] + 0.5
+    assert good["cooperative"] - delaying["cooperative"] > good["comfort"] - delaying["comfort"] + 0.5
+    # No two statements rest on exactly the same evidence.
+    cases = [_observation(closest_m=450.0, ls_s=12.0), _observation(participant_delay_s=240.0),
+             _observation(turn_jerk=2.5), _observation(reference_km=1.6), _observation(landed=False,
+                                                                                          established_final_km=None),
+             _observation(flew_pattern=False, crossed_field_low=True)]
+    model = questionnaire.RatingModel(0)
+    profiles = {name: tuple(model.evidence(o)[name] for o in cases) for name in records.RATINGS}
+    signs = {"collision_risk": -1.0, "abrupt": -1.0}
+    seen = {}
+    for name, values in profiles.items():
+        key = tuple(round(signs.get(name, 1.0) * v, 6) for v in values)
+        assert key not in seen or {name, seen[key]} == {"smoothness", "abrupt"}, (name, seen.get(key))
+        seen[key] = name
     # A careful participant (its profile's larger conflict distance) is less at ease at the same distance.
     mid = _observation(closest_m=1100.0)
     careful = questionnaire.RatingModel(0, conflict_distance_m=1200.0).evidence(mid)["collision_risk"]
