@@ -50,10 +50,19 @@ def read_rows(path, columns, numeric, integer):
             raise ValueError("%s: columns %s are not this version's %s; use another out folder"
                              % (path, reader.fieldnames, columns))
         try:
-            return [_parse(r, numeric, integer) for r in reader]
+            return [_parse(_whole(r, len(columns)), numeric, integer) for r in reader]
         except ValueError as e:
             raise ValueError("%s, row %d: %s (an edited or truncated results file; use another out folder "
                              "or mend the row)" % (path, reader.line_num, e)) from None
+
+
+def _whole(row, size):
+    """A row with every column and no more (csv fills a short row with None
+    and puts extra fields under None)."""
+    fields = sum(v is not None for k, v in row.items() if k is not None) + len(row.get(None) or [])
+    if fields != size:
+        raise ValueError("%d fields where there are %d columns" % (fields, size))
+    return row
 
 
 def _csv_row(row, columns):

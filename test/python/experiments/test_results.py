@@ -85,6 +85,23 @@ def test_a_humans_csv_of_another_version_is_refused(tmp_path):
         results.ResultStore(str(tmp_path), CONFIG)
 
 
+@pytest.mark.parametrize("cut", ["short", "long"])
+def test_a_truncated_or_extended_row_is_named_and_nothing_is_overwritten(tmp_path, cut):
+    store = results.ResultStore(str(tmp_path), CONFIG)
+    store.add_episode(rows(0, ["success", "success"]))
+    store.add_episode(rows(1, ["success", "timeout"]))
+    path = tmp_path / "episodes.csv"
+    text = path.read_text()
+    # A stop while the last row was written (cut in the middle), or a row edited to have one field too many.
+    mangled = text[:text.rstrip("\n").rfind(",", 0, len(text) - 40)] + "\n" if cut == "short" else text.rstrip("\n") + ",x\n"
+    path.write_text(mangled)
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()}
+    with pytest.raises(ValueError, match=r"episodes.csv, row 5: \d+ fields where there are %d columns"
+                                         % len(results.COLUMNS)):
+        results.ResultStore(str(tmp_path), CONFIG)
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()} == before
+
+
 def test_a_mangled_episodes_csv_is_named_with_its_row(tmp_path):
     store = results.ResultStore(str(tmp_path), CONFIG)
     store.add_episode(rows(0, ["success", "success"]))
