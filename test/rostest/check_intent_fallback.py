@@ -59,7 +59,8 @@ class IntentFallback(Recording, unittest.TestCase):
         self.assertEqual(len(stamps), len(set(stamps)))
 
         # The service comes back (a new process, the real model): the planner
-        # reconnects at a later decision and stops counting fallbacks.
+        # reconnects at a later decision and stops counting fallbacks (an
+        # unchanged counter over 3 decisions: each was answered by the service).
         # roslaunch's API resolves the node as the .test file does (rosrun
         # would find the script in both the devel and the install space here).
         launch = roslaunch.scriptapi.ROSLaunch()

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""rostest node: the planner's intent service turns slow (answers 2 s after
-the planner's 300 ms deadline), then fast again. While it is slow every
+"""rostest node: the planner's intent service turns slow (answers in 5 s,
+past the planner's 1.5 s deadline), then fast again. While it is slow every
 decision is still made and commanded, in fallback (the telemetry's counter
 grows); once it is fast the planner uses it again: later decisions call the
 service and the counter stops growing."""
@@ -35,7 +35,7 @@ class IntentSlow(Recording, unittest.TestCase):
                 self.assertEqual(t.intent_fallbacks, 0, t)
                 self.assertGreater(t.intent_calls, 0, t)
 
-        rospy.set_param(self.delay_param, 2.0)
+        rospy.set_param(self.delay_param, 5.0)
         with self.lock:
             n_tel, n_cmd = self.counts()
             before = self.telemetry[-1].intent_fallbacks
@@ -58,9 +58,9 @@ class IntentSlow(Recording, unittest.TestCase):
             n_fast = len(self.telemetry)
 
         def used_again():
-            # 3 decisions in a row after the change with the counter unchanged
-            # and the service called in each (the slow call in flight at the
-            # change may still cost one or two decisions).
+            # 3 decisions in a row after the change with the fallback counter
+            # unchanged: each was answered by the service (the slow call in
+            # flight at the change may still cost one or two decisions).
             later = self.telemetry[n_fast:]
             return len(later) >= 3 and all(t.intent_fallbacks == later[-1].intent_fallbacks and t.intent_calls > 0
                                            for t in later[-3:])

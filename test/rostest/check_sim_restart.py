@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""rostest node: kill the simulator during episode 1 of a 2-episode
-self-play run and check that the run survives it: episode 0's rows and
+"""rostest node: kill the simulator (SIGKILL, a crash) during episode 1 of
+a 2-episode self-play run and check that the run survives it: episode 0's rows and
 files are untouched, episode 1 is noted in interrupted.csv and flown again
 from its start (its tracks begin at t = 0 and never repeat a time), and,
 the scenario being the same, it lands exactly as episode 0 did. ~out: the
@@ -9,10 +9,12 @@ wall seconds to wait."""
 import csv
 import json
 import os
+import signal
 import time
 import unittest
+import xmlrpc.client
 
-import rosnode
+import rosgraph
 import rospy
 import rostest
 
@@ -57,8 +59,12 @@ class SimRestart(unittest.TestCase):
         # Episode 1's clock starts again at 0; kill once it has flown kill_at s.
         self.wait("episode 1 at t = %.0f s" % kill_at,
                   lambda: any(t < 1.0 for t in seen[n:]) and seen[-1] >= kill_at and self.episodes_done() == 1)
-        killed, failed = rosnode.kill_nodes(["/flight_sim"])
-        self.assertEqual(killed, ["/flight_sim"], "could not kill the simulator (%s)" % failed)
+        # A crash, not a clean shutdown: SIGKILL leaves its registration with
+        # the master until roslaunch's respawn takes the name.
+        code, _, pid = xmlrpc.client.ServerProxy(rosgraph.Master("/check_sim_restart").lookupNode(
+            "/flight_sim")).getPid("/check_sim_restart")
+        self.assertEqual(code, 1)
+        os.kill(int(pid), signal.SIGKILL)
 
         self.wait("episode 1 flown again", lambda: self.episodes_done() >= 2)
         rows = read(os.path.join(self.out, "episodes.csv"))

@@ -72,8 +72,36 @@ SIMULATOR_SERVICES = ("/flight_sim/reset", "/flight_sim/spawn", "/flight_sim/rem
                       "/flight_sim/release")
 
 
+PING_TIMEOUT_S = 2.0     # a node that does not answer its XML-RPC API in this long is not flying
+GONE_WAIT_S = 10.0       # after a failed service call, how long to watch the simulator go before calling it an error
+
+
 class SimulatorRestarted(RuntimeError):
     """The simulator node died or was replaced during an episode."""
+
+
+class _TimeoutTransport(xmlrpc.client.Transport):
+    """XML-RPC over HTTP with a socket timeout: a stopped process's port
+    still accepts connections, and an answer that never comes must not
+    block the episode loop."""
+
+    def __init__(self, timeout):
+        super().__init__()
+        self.timeout = timeout
+
+    def make_connection(self, host):
+        connection = super().make_connection(host)
+        connection.timeout = self.timeout
+        return connection
+
+
+def node_pid(uri, caller, timeout=PING_TIMEOUT_S):
+    """The pid of the ROS node at `uri` (its XML-RPC getPid); OSError or
+    xmlrpc.client.Error when it does not answer within `timeout`."""
+    code, message, pid = xmlrpc.client.ServerProxy(uri, transport=_TimeoutTransport(timeout)).getPid(caller)
+    if code != 1:
+        raise xmlrpc.client.Fault(code, message)
+    return int(pid)
 
 
 def wait_for_commanders(count, timeout=120.0):
@@ -145,17 +173,23 @@ class SimulatorClient:
             raise SimulatorRestarted("the simulator node %s" % ("died" if now is None else "restarted"))
         if ping:
             try:
-                xmlrpc.client.ServerProxy(now).getPid(rospy.get_name())
+                node_pid(now, rospy.get_name())
             except (OSError, xmlrpc.client.Error) as e:
                 raise SimulatorRestarted("the simulator node does not answer (%s)" % e) from None
 
     def call(self, proxy, **request):
         """A simulator service call; a failure because the simulator went
-        away is SimulatorRestarted."""
+        away is SimulatorRestarted. A simulator that died can still be
+        registered, and one shutting down still answers its XML-RPC API
+        for a moment, so it is watched for GONE_WAIT_S before the failure
+        is called a plain error."""
         try:
             return proxy(**request)
         except rospy.ServiceException as e:
-            self.check_simulator()
+            deadline = time.monotonic() + GONE_WAIT_S
+            while time.monotonic() < deadline and not rospy.is_shutdown():
+                self.check_simulator(ping=True)
+                time.sleep(0.5)
             raise RuntimeError("%s failed: %s" % (proxy.resolved_name, e)) from None
 
     # ---- telemetry ---------------------------------------------------------------------
@@ -198,16 +232,23 @@ class SimulatorClient:
             judge = make_judge()
             try:
                 flown = self.fly(sc, seed, judge, log_path, name)
+                return None if flown is None else (judge,) + flown
             except SimulatorRestarted as e:
                 self.close_log()
-                rospy.logwarn("%s interrupted (attempt %d of %d): %s; flying it again from the start",
-                              name, attempt, attempts, e)
                 if interrupted is not None:
                     interrupted(attempt, str(e))
-                self.wait_for_simulator(timeout=120.0)
-                continue
-            return None if flown is None else (judge,) + flown
-        raise RuntimeError("%s: the simulator restarted during each of %d attempts" % (name, attempts))
+                if attempt == attempts:
+                    raise RuntimeError("%s: the simulator restarted during each of %d attempts (last: %s)"
+                                       % (name, attempts, e)) from None
+                rospy.logwarn("%s interrupted (attempt %d of %d): %s; flying it again from the start",
+                              name, attempt, attempts, e)
+                try:
+                    self.wait_for_simulator(timeout=120.0)
+                except rospy.ROSInterruptException:
+                    return None
+            except rospy.ROSInterruptException:
+                self.close_log()
+                return None
 
     def fly(self, sc, seed, judge, log_path, name="episode"):
         """Fly scenario `sc` to the end under `judge`, the LCM log to

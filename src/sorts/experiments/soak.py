@@ -26,7 +26,6 @@ import statistics
 import subprocess
 import threading
 import time
-import xmlrpc.client
 
 MEMORY_COLUMNS = ["episode", "wall_s", "node", "pid", "rss_mb"]
 EPISODE_COLUMNS = ["episode", "wall_s", "sim_s", "real_time_factor", "decision_ms_median", "decision_ms_p95",
@@ -49,6 +48,8 @@ def rss_mb(pid):
 def node_pids(master):
     """{node name: pid} of every node registered with `master` (a
     rosgraph.Master) that answers; roslaunch's own and this tool's left out."""
+    from sorts.experiments.sim_episode import node_pid
+
     pubs, subs, srvs = master.getSystemState()
     names = {n for _, nodes in list(pubs) + list(subs) + list(srvs) for n in nodes}
     out = {}
@@ -56,36 +57,40 @@ def node_pids(master):
         if name.startswith("/roslaunch") or name.startswith(CALLER):
             continue
         try:
-            code, _, pid = xmlrpc.client.ServerProxy(master.lookupNode(name)).getPid(CALLER)
-        except Exception:  # a node that just died or is not up yet: next time
+            out[name] = node_pid(master.lookupNode(name), CALLER)
+        except Exception:  # a node that just died, is not up yet or does not answer: next time
             continue
-        if code == 1:
-            out[name] = int(pid)
     return out
 
 
 class StatusWatch:
-    """The simulator's last status of each finished episode: a block of
-    /flight_sim/status messages ends when sim time drops (a reset); blocks
-    that never got past t = 1 s (the hold between episodes) are dropped."""
+    """/flight_sim/status in blocks, one per simulator run between resets (a
+    block ends when sim time drops); each block keeps its last message. The
+    simulator is held (publishes nothing) between episodes, so an episode's
+    final status is the last message of the block that reached its end time."""
 
     def __init__(self):
         self.lock = threading.Lock()
-        self.current = None
-        self.finished = []
+        self.blocks = []       # last message of each block, oldest first
+        self.used = 0          # blocks before this one were taken or passed over
 
     def on_status(self, msg):
         with self.lock:
-            if self.current is not None and msg.sim_time < self.current.sim_time:
-                if self.current.sim_time > 1.0:
-                    self.finished.append(self.current)
-            self.current = msg
+            if self.blocks and msg.sim_time >= self.blocks[-1].sim_time:
+                self.blocks[-1] = msg
+            else:
+                self.blocks.append(msg)
 
-    def take(self):
-        """The last finished block's final status (None: none yet)."""
+    def take(self, end_time):
+        """The final status of the episode that ended at sim time `end_time`:
+        the first block not yet taken whose last message reached it (None:
+        none, e.g. the status was lost)."""
         with self.lock:
-            blocks, self.finished = self.finished, []
-        return blocks[-1] if blocks else None
+            for k in range(self.used, len(self.blocks)):
+                if self.blocks[k].sim_time >= end_time - 1.5:
+                    self.used = k + 1
+                    return self.blocks[k]
+        return None
 
 
 def summarise(memory, episodes, warmup):
@@ -121,13 +126,16 @@ def summarise(memory, episodes, warmup):
 
 
 def _episode_rows(path):
-    """{episode: [rows]} of a self-play episodes.csv (an absent file: {})."""
+    """{episode: [rows]} of a self-play episodes.csv (an absent file: {});
+    a last line still being written is left for the next read."""
     if not os.path.isfile(path):
         return {}
-    out = {}
     with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            out.setdefault(int(row["episode"]), []).append(row)
+        text = f.read()
+    complete = text[:text.rfind("\n") + 1]
+    out = {}
+    for row in csv.DictReader(complete.splitlines()):
+        out.setdefault(int(row["episode"]), []).append(row)
     return out
 
 
@@ -144,6 +152,21 @@ def _append(path, columns, rows):
         writer.writerows(rows)
 
 
+def _stop(proc):
+    """One SIGINT to the launch's process group (roslaunch shuts its nodes
+    down in order), then SIGKILL to the group if it has not ended in 60 s."""
+    if proc.poll() is not None:
+        return
+    try:
+        os.killpg(proc.pid, signal.SIGINT)
+        proc.wait(timeout=60)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    except ProcessLookupError:
+        pass
+
+
 def run(out, episodes, agents, planner="sorts", seed=1, port=11511, launch_args=(), warmup=20, log=print):
     """The soak (see the module text); returns soak.json's content."""
     import rosgraph
@@ -153,6 +176,7 @@ def run(out, episodes, agents, planner="sorts", seed=1, port=11511, launch_args=
 
     if os.path.exists(os.path.join(out, "memory.csv")):
         raise ValueError("%s holds a soak already (memory.csv): use another --out" % out)
+    out = os.path.abspath(out)
     os.makedirs(out, exist_ok=True)
     folder = os.path.join(out, "run")
     uri = "http://localhost:%d" % port
@@ -162,7 +186,8 @@ def run(out, episodes, agents, planner="sorts", seed=1, port=11511, launch_args=
     argv += list(launch_args)
     log("soak: %s (log: %s/roslaunch.log)" % (" ".join(argv), out))
     with open(os.path.join(out, "roslaunch.log"), "a") as logf:
-        proc = subprocess.Popen(argv, env=env, stdout=logf, stderr=subprocess.STDOUT)
+        # Its own process group: roslaunch, the master and the nodes are stopped together.
+        proc = subprocess.Popen(argv, env=env, stdout=logf, stderr=subprocess.STDOUT, start_new_session=True)
     try:
         os.environ["ROS_MASTER_URI"] = uri          # this process's node talks to the run's master
         master = rosgraph.Master(CALLER, master_uri=uri)
@@ -178,6 +203,7 @@ def run(out, episodes, agents, planner="sorts", seed=1, port=11511, launch_args=
         start = time.monotonic()
         seen, memory, rows_out = set(), [], []
         while True:
+            ended = proc.poll() is not None                 # read once more after roslaunch ends
             done = _episode_rows(os.path.join(folder, "episodes.csv"))
             for index in sorted(set(done) - seen):
                 seen.add(index)
@@ -188,8 +214,8 @@ def run(out, episodes, agents, planner="sorts", seed=1, port=11511, launch_args=
                     if rss is not None:
                         memory.append({"episode": index, "wall_s": round(wall, 1), "node": name, "pid": pid,
                                        "rss_mb": round(rss, 2)})
-                status = watch.take()
                 rows = done[index]
+                status = watch.take(max((_number(r["time_s"]) or 0.0) for r in rows))
                 med = [v for v in (_number(r["decision_ms_median"]) for r in rows) if v is not None]
                 p95 = [v for v in (_number(r["decision_ms_p95"]) for r in rows) if v is not None]
                 row = {"episode": index, "wall_s": round(wall, 1),
@@ -218,20 +244,14 @@ def run(out, episodes, agents, planner="sorts", seed=1, port=11511, launch_args=
                     "-" if row["decision_ms_median"] is None else "%.0f" % row["decision_ms_median"],
                     row["deadline_misses"], row["real_time_factor"],
                     "-" if summary["max_growth_pct"] is None else "%.1f %%" % summary["max_growth_pct"]))
-            if proc.poll() is not None:
+            if ended:
                 break
             time.sleep(1.0)
     except KeyboardInterrupt:
         log("soak: interrupted; what was measured is in %s" % out)
-        proc.send_signal(signal.SIGINT)
         raise
     finally:
-        if proc.poll() is None:
-            proc.send_signal(signal.SIGINT)
-            try:
-                proc.wait(timeout=60)
-            except subprocess.TimeoutExpired:
-                proc.kill()
+        _stop(proc)
         rospy.signal_shutdown("soak finished")
     if len(seen) < episodes:
         raise RuntimeError("the run ended after %d of %d episodes (see %s/roslaunch.log)" % (len(seen), episodes, out))

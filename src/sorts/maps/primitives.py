@@ -81,7 +81,7 @@ def paper_order(library):
         raise ValueError("the paper's order needs the paper's grid (4 airspeeds x banks 0, +-2, +-7, +-15, +-30 deg"
                          " x vertical rates 0, +-250, +-500, +-1000 ft/min); this library has %d primitives at %d"
                          " airspeeds%s" % (library.size, len(speeds),
-                                           (", none at %s kt/deg/fpm" % (missing[0],)) if missing else ""))
+                                           (", none at %s (m/s, deg, ft/min)" % (missing[0],)) if missing else ""))
     return [(ids[key], name) for key, name in sequence]
 
 

@@ -19,7 +19,7 @@ measure mapped linearly between a good and a bad anchor to +1 ... -1, the
 anchors below with their reason) + trial noise, rounded into 1-5; the
 negatively worded statements (collision risk, abrupt) fall with the
 evidence. Which evidence each statement rests on is in ``evidence`` (no two
-statements share all of theirs). The anchors are modelling choices, stated so that they can be
+statements but the reverse-worded pair smoothness / abrupt share all of theirs). The anchors are modelling choices, stated so that they can be
 argued with; the study's conclusions about SoRTS are only as good as them
 until pilots fly it.
 """

@@ -41,6 +41,24 @@ def test_growth_is_measured_from_the_end_of_the_warm_up():
     assert short["nodes"]["/planner_0/sorts_planner"]["growth_pct"] == 0.0
 
 
+def test_each_episode_gets_the_simulators_final_status_of_its_own_run():
+    import types
+
+    watch = soak.StatusWatch()
+    status = lambda t, misses: types.SimpleNamespace(sim_time=t, deadline_misses=[misses])  # noqa: E731
+    for t in range(0, 301):                      # episode 0 flies to t = 300 s, then the simulator is held
+        watch.on_status(status(float(t), 1 if t > 100 else 0))
+    for t in range(0, 41):                       # episode 1 has begun before episode 0's rows are read
+        watch.on_status(status(float(t), 0))
+    first = watch.take(300.0)
+    assert first.sim_time == 300.0 and first.deadline_misses == [1]
+    for t in range(41, 512):
+        watch.on_status(status(float(t), 2 if t > 400 else 0))
+    second = watch.take(511.0)
+    assert second.sim_time == 511.0 and second.deadline_misses == [2]
+    assert watch.take(511.0) is None             # a block is given out once
+
+
 def test_resident_memory_of_a_process():
     assert soak.rss_mb(os.getpid()) > 10.0
     assert soak.rss_mb(2 ** 22 + 12345) is None          # beyond pid_max: no such process

@@ -140,13 +140,10 @@ def test_the_rating_model_rates_what_the_participant_saw():
                                                                                           established_final_km=None),
              _observation(flew_pattern=False, crossed_field_low=True)]
     model = questionnaire.RatingModel(0)
-    profiles = {name: tuple(model.evidence(o)[name] for o in cases) for name in records.RATINGS}
-    signs = {"collision_risk": -1.0, "abrupt": -1.0}
-    seen = {}
-    for name, values in profiles.items():
-        key = tuple(round(signs.get(name, 1.0) * v, 6) for v in values)
-        assert key not in seen or {name, seen[key]} == {"smoothness", "abrupt"}, (name, seen.get(key))
-        seen[key] = name
+    profiles = {name: tuple(round(model.evidence(o)[name], 6) for o in cases) for name in records.RATINGS}
+    same = {frozenset((a, b)) for a in profiles for b in profiles if a < b and profiles[a] == profiles[b]}
+    # Only the reverse-worded pair shares its evidence (abrupt is rated against it).
+    assert same == {frozenset(("smoothness", "abrupt"))}, same
     # A careful participant (its profile's larger conflict distance) is less at ease at the same distance.
     mid = _observation(closest_m=1100.0)
     careful = questionnaire.RatingModel(0, conflict_distance_m=1200.0).evidence(mid)["collision_risk"]
