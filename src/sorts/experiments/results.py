@@ -156,7 +156,7 @@ class ResultStore:
             os.fsync(f.fileno())
         self.rows.extend(rows)
 
-    def add_interruption(self, episode, attempt, reason):
+    def add_interruption(self, episode, attempt, reason, wall_time=None):
         """Note that an episode's attempt was interrupted (it is flown again)."""
         path = os.path.join(self.folder, "interrupted.csv")
         new = not os.path.isfile(path)
@@ -165,7 +165,7 @@ class ResultStore:
             if new:
                 writer.writeheader()
             writer.writerow({"episode": episode, "attempt": attempt, "reason": reason,
-                             "wall_time": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
+                             "wall_time": wall_time or time.strftime("%Y-%m-%dT%H:%M:%S%z")})
             f.flush()
             os.fsync(f.fileno())
 
@@ -210,3 +210,23 @@ def read_tracks_csv(folder):
         a = np.array(sorted(rows))
         out[key] = (a[:, 0], a[:, 1:4])
     return out
+
+
+def read_interruptions(folder):
+    """interrupted.csv's rows of a results folder ([] without one)."""
+    path = os.path.join(folder, "interrupted.csv")
+    if not os.path.isfile(path):
+        return []
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        if reader.fieldnames != INTERRUPTED_COLUMNS:
+            raise ValueError("%s: columns %s are not this version's %s" % (path, reader.fieldnames,
+                                                                          INTERRUPTED_COLUMNS))
+        rows = []
+        for r in reader:
+            try:
+                rows.append(dict(_whole(r, len(INTERRUPTED_COLUMNS)), episode=int(r["episode"]),
+                                 attempt=int(r["attempt"])))
+            except ValueError as e:
+                raise ValueError("%s, row %d: %s" % (path, reader.line_num, e)) from None
+        return rows

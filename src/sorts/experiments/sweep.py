@@ -194,8 +194,8 @@ def run(job_list, out, seed=1, workers=2, launch_args=(), log=print, command=ros
 
 def merge(dirs, out):
     """Join chunk folders (any depth below dirs) into out/<planner>_<agents>/
-    (episodes.csv, humans.csv when the chunks have pilot-model aircraft, the
-    episode files, metrics.json)."""
+    (episodes.csv, humans.csv when the chunks have pilot-model aircraft,
+    interrupted.csv when any episode was, the episode files, metrics.json)."""
     groups = {}
     target_root = os.path.realpath(out)
     for d in dirs:
@@ -215,7 +215,7 @@ def merge(dirs, out):
         config = dict(parts[0][1], first_episode=0)
         if os.path.isdir(target):
             shutil.rmtree(target)
-        rows, humans, seen = [], [], set()
+        rows, humans, interruptions, seen = [], [], [], set()
         for folder, cfg in sorted(parts):
             with open(os.path.join(folder, "episodes.csv"), newline="") as f:
                 mine = [results._parse(r) for r in csv.DictReader(f)]
@@ -228,6 +228,7 @@ def merge(dirs, out):
             if os.path.isfile(pilots):
                 humans.extend(r for r in results.read_rows(pilots, results.HUMAN_COLUMNS, results.HUMAN_NUMERIC,
                                                            results.HUMAN_INTEGER) if r["episode"] in taken)
+            interruptions.extend(r for r in results.read_interruptions(folder) if r["episode"] in taken)
             for name in os.listdir(os.path.join(folder, "episodes")):
                 match = EPISODE_FILE.match(name)
                 if match and int(match.group(1)) not in taken:
@@ -237,6 +238,8 @@ def merge(dirs, out):
         config["episodes"] = len({r["episode"] for r in rows})
         store = results.ResultStore(target, config)
         store.add_episode(rows, humans)
+        for r in interruptions:
+            store.add_interruption(r["episode"], r["attempt"], r["reason"], r["wall_time"])
         store.metrics()
         merged.append(target)
     return merged

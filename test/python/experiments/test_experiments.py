@@ -30,9 +30,13 @@ def test_merge_joins_chunks_and_report_reads_them(tmp_path):
         store = results.ResultStore(str(tmp_path / "sweep" / "sorts_2" / ("chunk_%04d" % first)),
                                     dict(CONFIG, first_episode=first, episodes=2))
         for e in (first, first + 1):
+            if e == 2:
+                store.add_interruption(e, 1, "the simulator node restarted")
             store.add_episode(rows(e, ["success", "success" if e != 3 else "loss_of_separation"]))
         store.metrics()
     (merged,) = sweep.merge([str(tmp_path / "sweep")], str(tmp_path / "merged"))
+    noted = results.read_interruptions(merged)
+    assert [(r["episode"], r["attempt"], r["reason"]) for r in noted] == [(2, 1, "the simulator node restarted")]
     m = json.loads((tmp_path / "merged" / "sorts_2" / "metrics.json").read_text())
     assert m["episodes"] == 4 and m["success_rate"]["value"] == pytest.approx(7 / 8)
     text, png = report.write([str(tmp_path / "merged")], str(tmp_path / "report.md"))
