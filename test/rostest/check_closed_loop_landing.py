@@ -36,7 +36,6 @@ class ClosedLoopLanding(unittest.TestCase):
         cls.approach = landing.ApproachProgress()
         cls.last = None
         cls.decisions = 0
-        cls.track = []
         rospy.Subscriber("/planner_decision", PlannerDecision, cls.on_decision)
         rospy.Subscriber("/traffic", Traffic, cls.on_traffic)
 
@@ -55,8 +54,6 @@ class ClosedLoopLanding(unittest.TestCase):
                 cls.last = (t, a.position.x, a.position.y, a.position.z)
                 if cls.landed_at is None:
                     cls.samples.append(cls.last)
-                if msg.decision:
-                    cls.track.append(cls.last)
                 runway = cls.airport.runway_index(cls.runway)
                 course = math.atan2(a.velocity.y, a.velocity.x)
                 if landing.advance_approach(cls.airport, runway, cls.approach, a.position.x, a.position.y,
@@ -72,7 +69,7 @@ class ClosedLoopLanding(unittest.TestCase):
                     break
             time.sleep(0.2)
         with self.lock:
-            track = ["t=%.0f (%.0f, %.0f, %.0f)" % p for p in self.track[::3]]
+            track = ["t=%.0f (%.0f, %.0f, %.0f)" % p for p in self.samples[::30]]
             rospy.loginfo("closed loop: %d decisions; track: %s", self.decisions, "; ".join(track))
             self.assertGreater(self.decisions, 0)
             self.assertIsNotNone(self.landed_at, "not landed by sim time %s; last %s" %

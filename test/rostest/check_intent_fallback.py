@@ -71,11 +71,7 @@ class IntentFallback(Recording, unittest.TestCase):
         with self.lock:
             n_back = len(self.telemetry)
 
-        def reconnected():
-            later = self.telemetry[n_back:]
-            return len(later) >= 3 and all(t.intent_fallbacks == later[-1].intent_fallbacks and t.intent_calls > 0
-                                           for t in later[-3:])
-        self.wait_for("decisions with the restarted service", reconnected, timeout=150.0)
+        self.wait_for("decisions with the restarted service", lambda: self.fallbacks_steady(n_back), timeout=150.0)
         self.assertTrue(service.is_alive(), "the restarted intent service exited")
         with self.lock:
             self.assertGreaterEqual(self.telemetry[-1].intent_fallbacks, counts[-1])   # the count is kept

@@ -57,14 +57,8 @@ class IntentSlow(Recording, unittest.TestCase):
         with self.lock:
             n_fast = len(self.telemetry)
 
-        def used_again():
-            # 3 decisions in a row after the change with the fallback counter
-            # unchanged: each was answered by the service (the slow call in
-            # flight at the change may still cost one or two decisions).
-            later = self.telemetry[n_fast:]
-            return len(later) >= 3 and all(t.intent_fallbacks == later[-1].intent_fallbacks and t.intent_calls > 0
-                                           for t in later[-3:])
-        self.wait_for("the service used again", used_again, timeout=120.0)
+        # The slow call in flight at the change may still cost one or two decisions.
+        self.wait_for("the service used again", lambda: self.fallbacks_steady(n_fast), timeout=120.0)
         with self.lock:
             last = self.telemetry[-1]
         self.assertGreaterEqual(last.intent_fallbacks, before + 3)   # the count of the slow phase is kept

@@ -30,3 +30,11 @@ class Recording:
                     return
             time.sleep(0.1)
         self.fail("timed out waiting for " + what)
+
+    def fallbacks_steady(self, since, decisions=3):
+        """For wait_for: the last `decisions` telemetry messages after index
+        `since` of self.telemetry have the same intent fallback count, so each
+        of them was answered by the intent service."""
+        later = self.telemetry[since:]
+        return len(later) >= decisions and all(t.intent_fallbacks == later[-1].intent_fallbacks and t.intent_calls > 0
+                                               for t in later[-decisions:])

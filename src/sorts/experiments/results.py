@@ -217,16 +217,4 @@ def read_interruptions(folder):
     path = os.path.join(folder, "interrupted.csv")
     if not os.path.isfile(path):
         return []
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        if reader.fieldnames != INTERRUPTED_COLUMNS:
-            raise ValueError("%s: columns %s are not this version's %s" % (path, reader.fieldnames,
-                                                                          INTERRUPTED_COLUMNS))
-        rows = []
-        for r in reader:
-            try:
-                rows.append(dict(_whole(r, len(INTERRUPTED_COLUMNS)), episode=int(r["episode"]),
-                                 attempt=int(r["attempt"])))
-            except ValueError as e:
-                raise ValueError("%s, row %d: %s" % (path, reader.line_num, e)) from None
-        return rows
+    return read_rows(path, INTERRUPTED_COLUMNS, set(), {"episode", "attempt"})
