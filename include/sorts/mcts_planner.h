@@ -115,6 +115,17 @@ struct PlannerConfig {
   // landing is worth goal_value (the paper's terminal value).
   double goal_full_final = 1200.0;            // [m]; the default since #14 measured it (README)
   double goal_short_final_fraction = 0.5;     // in [0, 1]
+  // A flying aircraft established on final, whose run can still make a
+  // landing (begun at least min_established before the gate), is worth this
+  // share of the landing it is on course for, when that beats its cost-map
+  // value (#14). Without it only a move chain that completes the landing
+  // tells the tree the funnel from its surroundings (the cost map's cells
+  // are far coarser than the 30-80 m funnel), so a 1-2 ply tree lets the
+  // aircraft drift out of the final and go around. Below 1 (the landing
+  // itself stays better), and at 0.6 a 1/4-mile final (0.6 of half the goal
+  // value) is worth less than well-trodden pattern cells while a 1.2 km one
+  // (1.2) beats them all. 0: off (the paper).
+  double goal_established_fraction = 0.6;     // in [0, 1); the default since #14 measured it (README)
   double collision_value = -1.0;  // also the value a virtual-loss visit counts as
   double boundary_value = -1.0;
 };
@@ -181,6 +192,9 @@ class MctsPlanner {
   void evaluate_values(int node);
   // goal_value scaled by the established final the landing ends (goal_full_final).
   double landing_value(const ApproachProgress& approach) const;
+  // A flying agent's value: its cost-map value, or goal_established_fraction
+  // of the landing its established run is on course for when that is more.
+  double flying_value(const AgentNodeState& agent) const;
   // Does a move's sample p, at along-track distance `along` (the previous
   // sample's: along_before), descending at vertical_rate, cross runway's
   // gate low over its strip (a would-be landing)?

@@ -51,6 +51,9 @@ void validate_config(const PlannerConfig& c) {
   if (!(c.goal_short_final_fraction >= 0.0 && c.goal_short_final_fraction <= 1.0)) {
     bad("goal_short_final_fraction must be in [0, 1]");
   }
+  if (!(c.goal_established_fraction >= 0.0 && c.goal_established_fraction < 1.0)) {
+    bad("goal_established_fraction must be in [0, 1)");
+  }
 }
 
 MctsPlanner::MctsPlanner(const PlannerConfig& config, const PrimitiveLibrary& library, const Airport& airport,
@@ -285,11 +288,19 @@ void MctsPlanner::evaluate_values(int node) {
     } else if (st[j].status == AgentStatus::kRunwayConflict) {
       v[j] = static_cast<float>(config_.collision_value);
     } else {
-      const double x = value_.value(st[j].position, st[j].heading, situation_->wind_sign);
-      if (!std::isfinite(x)) throw std::runtime_error("planner: the value model returned a non-finite value");
-      v[j] = static_cast<float>(x);
+      v[j] = static_cast<float>(flying_value(st[j]));
     }
   }
+}
+
+double MctsPlanner::flying_value(const AgentNodeState& agent) const {
+  const double x = value_.value(agent.position, agent.heading, situation_->wind_sign);
+  if (!std::isfinite(x)) throw std::runtime_error("planner: the value model returned a non-finite value");
+  if (config_.goal_established_fraction <= 0.0 || !agent.approach.established()) return x;
+  // A run begun too close to the gate can no longer become a landing.
+  const LandingCriteria& l = airport_.landing;
+  if (agent.approach.established_since - l.gate_along < l.min_established) return x;
+  return std::max(x, config_.goal_established_fraction * landing_value(agent.approach));
 }
 
 double MctsPlanner::landing_value(const ApproachProgress& approach) const {

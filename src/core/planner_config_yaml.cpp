@@ -101,6 +101,7 @@ PlannerConfig planner_config_from_yaml(const std::string& text, const std::strin
   k.number("goal_value", &c.goal_value);
   k.number("goal_full_final_m", &c.goal_full_final);
   k.number("goal_short_final_fraction", &c.goal_short_final_fraction);
+  k.number("goal_established_fraction", &c.goal_established_fraction);
   k.number("collision_value", &c.collision_value);
   k.number("boundary_value", &c.boundary_value);
   k.finish();

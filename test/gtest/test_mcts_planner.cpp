@@ -353,6 +353,55 @@ TEST(MctsPlanner, ALandingIsWorthItsEstablishedFinal) {
   EXPECT_THROW(sorts::MctsPlanner(bad, L(), A(), m.value, m.reference, m.intent), std::invalid_argument);
 }
 
+// goal_established_fraction: a move that keeps the aircraft established on a
+// final that can still land is worth that share of the landing it is on
+// course for (above every cost-map value for a long final); one that leaves
+// the funnel is worth its cost-map value only. Off (0), no move 2.5 km out
+// is worth more than the cost map gives.
+TEST(MctsPlanner, AMoveThatStaysEstablishedIsWorthItsLanding) {
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 300;
+  EXPECT_EQ(c.goal_established_fraction, 0.6);  // the default
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  const sorts::Decision d = planner.plan(single(on_final_08(1, 2500.0, true)));
+  const sorts::SearchTree& t = planner.tree();
+  int established = 0, left = 0;
+  for (int a = 0; a < L().size(); ++a) {
+    const int child = t.edges(0)[a].child;
+    if (child < 0 || t.node(child).kind == sorts::NodeKind::kTerminal) continue;
+    const sorts::AgentNodeState& st = t.states(child)[0];
+    const double cost_map = m.value.value(st.position, st.heading, 0);
+    if (st.approach.established()) {
+      ++established;
+      // Established since ~2.9 km (its history), a full final: 0.6 of goal_value.
+      EXPECT_NEAR(t.values(child)[0], std::max(cost_map, 0.6 * c.goal_value), 1e-5) << "primitive " << a;
+    } else {
+      ++left;
+      EXPECT_NEAR(t.values(child)[0], cost_map, 1e-5) << "primitive " << a;
+    }
+  }
+  EXPECT_GT(established, 0);
+  EXPECT_GT(left, 0);
+  const int chosen = t.edges(0)[d.primitive].child;
+  ASSERT_GE(chosen, 0);
+  EXPECT_TRUE(t.states(chosen)[0].approach.established()) << "the decision leaves the final";
+
+  sorts::PlannerConfig off;
+  off.max_iterations = 300;
+  off.goal_established_fraction = 0.0;
+  sorts::MctsPlanner p2(off, L(), A(), m.value, m.reference, m.intent);
+  p2.plan(single(on_final_08(1, 2500.0, true)));
+  for (int a = 0; a < L().size(); ++a) {
+    const int child = p2.tree().edges(0)[a].child;
+    if (child < 0 || p2.tree().node(child).kind == sorts::NodeKind::kTerminal) continue;
+    EXPECT_LE(p2.tree().values(child)[0], 1.0f) << "primitive " << a;
+  }
+  sorts::PlannerConfig bad;
+  bad.goal_established_fraction = 1.0;  // would make staying on final as good as landing
+  EXPECT_THROW(sorts::MctsPlanner(bad, L(), A(), m.value, m.reference, m.intent), std::invalid_argument);
+}
+
 // An aircraft rolling out on runway 08 (landed 5 s ago) keeps it occupied
 // for the airport's occupancy time: the ego 600 m out, whose first move
 // would land, finds every landing in that time a runway conflict (worth

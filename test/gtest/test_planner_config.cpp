@@ -45,6 +45,7 @@ TEST(PlannerConfigYaml, CommittedFileHoldsTheDefaults) {
   EXPECT_EQ(c.goal_value, d.goal_value);
   EXPECT_EQ(c.goal_full_final, d.goal_full_final);
   EXPECT_EQ(c.goal_short_final_fraction, d.goal_short_final_fraction);
+  EXPECT_EQ(c.goal_established_fraction, d.goal_established_fraction);
   EXPECT_EQ(c.collision_value, d.collision_value);
   EXPECT_EQ(c.boundary_value, d.boundary_value);
   const sorts::BaselineConfig b = sorts::load_baseline_config(kFile);
@@ -69,6 +70,7 @@ TEST(PlannerConfigYaml, BadFilesNameTheKey) {
   expect_error("planner:\n  c1: fast\n", "planner.c1 has the wrong type");
   expect_error("planner:\n  tree_agents: some\n", "planner.tree_agents must be one of");
   expect_error("planner:\n  batch_size: 0\n", "batch_size must be >= 1");
+  expect_error("planner:\n  goal_established_fraction: 1.0\n", "goal_established_fraction must be in [0, 1)");
   expect_error("planner: [1, 2]\n", "'planner' is not a map");
   expect_error("planner:\n  c1: [\n", "not valid YAML");
   EXPECT_THROW(sorts::load_planner_config("/nonexistent/planner.yaml"), std::runtime_error);
