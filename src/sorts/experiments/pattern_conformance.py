@@ -45,6 +45,13 @@ experiments write them and TrajAir records them):
   not land by the definition, the run it ends in, if any): turning onto
   final is not a crossing, and established samples are never more than
   15 deg off the runway heading anyway.
+- **missed approaches**: 1 Hz steps, before the one that completes the
+  landing, that cross the landing threshold in the landing direction (the
+  crossing point interpolated on the step) within 300 m of the centreline
+  and below pattern altitude: a go-around or a low pass over the runway
+  that the landing definition did not accept (not established over the
+  last 1/4 mile, or the runway occupied). A landing "went around" with one
+  or more. Real pilots almost never do (0 of the 16 real arrivals).
 - **distance to the real arrival** (with real tracks): the mean, over the
   track's samples within 4 km (horizontally) of the airport reference
   point, of the horizontal distance to the real arrival
@@ -84,6 +91,7 @@ SHORT_FINAL_M = 500.0              # established finals under this are counted a
 CROSSING_ABOVE_PATTERN_M = 152.4   # AC 90-66C: cross the field 500 ft above pattern altitude
 CROSSING_MARGIN_M = 500.0          # the field spans the runway and this much beyond each threshold
 CROSSING_MIN_ANGLE_DEG = 45.0      # a crossing, not a shallow drift over the centreline
+MISSED_APPROACH_CROSS_M = 300.0    # a pass over the threshold this near the centreline, below pattern altitude
 
 REAL_HEADER = "x_km,y_km,z_km"     # the real tracks' CSV form (trajair.read_csv_track)
 _REAL_ARRIVAL = re.compile(r"^arrival_from_(?P<entry>[A-Z]+)_to_(?P<runway>\d+)\.csv$")
@@ -97,6 +105,7 @@ class Approach:
     crossed_field_low: bool            # crossed the field below pattern altitude + 500 ft before the final
     straight_in: bool                  # entry from behind the final approach course; None: entry unknown
     real_distance_m: float = None      # mean distance to the real arrival within 4 km; None: not measured
+    missed_approaches: int = 0         # low passes over the threshold before the landing
 
     @property
     def flew_downwind(self):
@@ -152,6 +161,26 @@ def low_crossings(airport, runway, xyz, before=None):
     return np.column_stack([at_along[hit], np.zeros(int(hit.sum())), at_z[hit]])
 
 
+def missed_approaches(airport, runway, xyz, before=None):
+    """How many 1 Hz steps of `xyz` (N, 3) [m] cross runway index `runway`'s
+    threshold in its landing direction within MISSED_APPROACH_CROSS_M of the
+    centreline and below pattern altitude (module docstring), among the steps
+    whose both ends lie before sample index `before` (all steps when None)."""
+    xyz = np.asarray(xyz, float)
+    n = len(xyz) if before is None else min(int(before), len(xyz))
+    if n < 2:
+        return 0
+    along, cross = _final_frame(airport, runway, xyz[:n])
+    a0, a1 = along[:-1], along[1:]
+    crosses = (a0 < 0.0) & (a1 >= 0.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = np.where(crosses, -a0 / np.where(crosses, a1 - a0, 1.0), 0.0)
+    at_cross = cross[:-1] + u * (cross[1:] - cross[:-1])
+    at_z = xyz[:n - 1, 2] + u * (xyz[1:n, 2] - xyz[:n - 1, 2])
+    hit = crosses & (np.abs(at_cross) <= MISSED_APPROACH_CROSS_M) & (at_z < airport.pattern_altitude_msl())
+    return int(hit.sum())
+
+
 def real_distance_m(airport, xy, real_xy):
     """Mean horizontal distance [m] from the samples of `xy` (N, 2+) within
     NEAR_FIELD_M of the reference point to the polyline `real_xy` (M, 2+);
@@ -201,6 +230,8 @@ def approach(airport, runway, t, xyz, entry=None, real_xy=None, recorded=False):
         established_m, end = None, len(t)
         start = _run_start(airport, runway, judged, progress, len(judged) - 1)
     t, xyz = t[:end], xyz[:end]
+    # Not the step that lands (it crosses the gate, by default the threshold).
+    missed = missed_approaches(airport, runway, xyz, before=end - 1 if index is not None else None)
 
     on_downwind, _ = reference_paths.downwind_mask(airport, runway, xyz)
     downwind_s = float(np.diff(t)[on_downwind[:-1]].sum())
@@ -209,7 +240,7 @@ def approach(airport, runway, t, xyz, entry=None, real_xy=None, recorded=False):
     crossed = len(low_crossings(airport, runway, xyz, before=start)) > 0
     distance = real_distance_m(airport, xyz, real_xy) if real_xy is not None else None
     return Approach(downwind_s, established_m, altitude_dev, crossed,
-                    is_straight_in(airport, runway, entry) if entry is not None else None, distance)
+                    is_straight_in(airport, runway, entry) if entry is not None else None, distance, missed)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -296,7 +327,9 @@ def figures(approaches):
             "established_final_km": distribution([f / 1e3 for f in finals]),
             "established_final_short": share([f < SHORT_FINAL_M for f in finals]),
             "downwind_altitude_dev_m": distribution([a.downwind_altitude_dev_m for a in approaches]),
-            "crossed_field_low": share([a.crossed_field_low for a in approaches])}
+            "crossed_field_low": share([a.crossed_field_low for a in approaches]),
+            "went_around": share([a.missed_approaches > 0 for a in approaches]),
+            "missed_approaches": distribution([float(a.missed_approaches) for a in approaches])}
 
 
 def _as_row(a, **keys):

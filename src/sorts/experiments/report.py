@@ -17,7 +17,7 @@ COLUMNS = ("agents", "algorithm", "episodes", "success %", "LS %", "runway confl
            "RE km (closest)",
            "RE km (index-aligned)", "to real arrival km (median / p90)", "flew downwind % (pattern entries)",
            "established final km (median)", "final < 0.5 km %", "downwind alt. dev. m (median)",
-           "crossed field low %", "paper success %")
+           "crossed field low %", "went around %", "paper success %")
 
 
 def load(dirs):
@@ -67,7 +67,7 @@ def _approach_cells(approach, distance):
     """The landing columns of one row; `distance` the distance cell."""
     return [distance, _pct(approach.get("flew_downwind")), _median(approach.get("established_final_km"), "%.2f"),
             _pct(approach.get("established_final_short")), _median(approach.get("downwind_altitude_dev_m"), "%.0f"),
-            _pct(approach.get("crossed_field_low"))]
+            _pct(approach.get("crossed_field_low")), _pct(approach.get("went_around"))]
 
 
 def _row(cells):
@@ -107,8 +107,9 @@ def notes(results, reference=None, real_dir=None):
            "straight-ins; established final: the stabilised-approach landing's established run before the "
            "threshold; downwind alt. dev.: mean |altitude - pattern altitude| on the downwind; crossed field "
            "low: crossed the runway's centreline (more than 45 deg to it, within 500 m of the runway's ends) "
-           "below pattern altitude + 500 ft before the final. Intervals are 95 % (Wilson for rates, t for "
-           "means)."]
+           "below pattern altitude + 500 ft before the final; went around: passed low over the threshold "
+           "(within 300 m of the centreline, below pattern altitude) one or more times before the landing. "
+           "Intervals are 95 % (Wilson for rates, t for means)."]
     if real_dir is None:
         out.append("To real arrival: n/a, no real tracks given (`sorts report ... --real DIR`, DIR holding "
                    "arrival_from_<DIR>_to_<RWY>.csv).")

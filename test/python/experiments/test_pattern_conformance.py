@@ -154,6 +154,29 @@ def write_real(folder, offset_m=300.0):
     return str(folder)
 
 
+def test_a_go_around_is_a_missed_approach_and_the_landing_is_not(kbtp):
+    r = kbtp.runway_index("26")
+    pat, field = kbtp.pattern_altitude_msl(), kbtp.field_elevation
+    # A first approach 200 m beside the centreline (never established), a
+    # low pass over the threshold, a climb out on the runway heading and a
+    # circuit to a second approach that lands.
+    first = [(R26_X + 2500.0, -200.0, field + 130.0), (R26_X, -200.0, field + 40.0),
+             (R26_X - 1500.0, -200.0, pat - 100.0), (R26_X - 2500.0, -1400.0, pat)]
+    t, xyz = pattern_26(kbtp, before=first)
+    a = pc.approach(kbtp, r, t, xyz, entry="SW")
+    assert a.lands and a.missed_approaches == 1
+    assert pc.approach(kbtp, r, *pattern_26(kbtp), entry="SW").missed_approaches == 0
+    # Passes that do not count: 400 m beside the threshold, at pattern
+    # altitude, and the other way (flying the upwind of 08's direction).
+    def passes(y, z, backwards=False):
+        ends = [(R26_X + 1000.0, y, z), (R26_X - 1000.0, y, z)]
+        return pc.missed_approaches(kbtp, r, fly(ends[::-1] if backwards else ends)[1])
+    assert passes(-200.0, field + 50.0) == 1
+    assert passes(-400.0, field + 50.0) == 0
+    assert passes(0.0, pat + 10.0) == 0
+    assert passes(0.0, field + 50.0, backwards=True) == 0
+
+
 def test_summarise_reads_an_experiment_folder(tmp_path, kbtp):
     write_folder(tmp_path / "run", kbtp)
     real = pc.load_real_arrivals(kbtp, write_real(tmp_path / "real"))
@@ -165,6 +188,7 @@ def test_summarise_reads_an_experiment_folder(tmp_path, kbtp):
     assert s["established_final_km"]["median"] == pytest.approx(0.5 * (2.53 + 4.0), abs=0.1)
     assert s["established_final_short"]["count"] == 0
     assert s["crossed_field_low"]["value"] == 0.0
+    assert s["went_around"]["value"] == 0.0 and s["missed_approaches"]["n"] == 2
     # Only the straight-in has a real arrival (E to 26), 300 m beside its track.
     assert s["real_distance_km"]["n"] == 1 and s["real_distance_km"]["median"] == pytest.approx(0.30, abs=1e-3)
     assert [a["real_distance_m"] is None for a in s["aircraft"]] == [True, False]

@@ -44,6 +44,7 @@ def test_report_with_real_arrivals_adds_the_distance_and_the_real_pilots_row(tmp
     assert column(text, "sorts", distance) == "0.30 / 0.30"
     assert column(text, "sorts", "flew downwind % (pattern entries)").startswith("100.0 [")
     assert column(text, "sorts", "crossed field low %").startswith("0.0 [")
+    assert column(text, "sorts", "went around %").startswith("0.0 [")
     assert column(text, "sorts", "success %").startswith("66.7 [")  # the table's own columns stay
     # The real pilots' row: no distance to itself, its own figures (the fake
     # real arrival flies 300 m beside the centreline, so it does not land).
