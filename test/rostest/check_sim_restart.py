@@ -55,10 +55,17 @@ class SimRestart(unittest.TestCase):
         before = read(os.path.join(self.out, "episodes.csv"))
         with open(os.path.join(self.out, "episodes", "ep_0000_tracks.csv"), "rb") as f:
             tracks0 = f.read()
-        n = len(seen)
-        # Episode 1's clock starts again at 0; kill once it has flown kill_at s.
+        # Episode 1's clock starts again at 0: its start is the first picture
+        # older than the one before it (found in the pictures themselves, not
+        # by when this thread noticed episode 0's end, which under load can
+        # come after episode 1's first pictures). Kill once it has flown kill_at s.
+        def episode_1_time():
+            stamps = list(seen)
+            restarts = [i for i in range(1, len(stamps)) if stamps[i] < stamps[i - 1]]
+            return stamps[-1] if restarts else None
+
         self.wait("episode 1 at t = %.0f s" % kill_at,
-                  lambda: any(t < 1.0 for t in seen[n:]) and seen[-1] >= kill_at and self.episodes_done() == 1)
+                  lambda: (episode_1_time() or -1.0) >= kill_at and self.episodes_done() == 1)
         # A crash, not a clean shutdown: SIGKILL leaves its registration with
         # the master until roslaunch's respawn takes the name.
         code, _, pid = xmlrpc.client.ServerProxy(rosgraph.Master("/check_sim_restart").lookupNode(
