@@ -122,10 +122,10 @@ struct PlannerConfig {
   // tells the tree the funnel from its surroundings (the cost map's cells
   // are far coarser than the 30-80 m funnel), so a 1-2 ply tree lets the
   // aircraft drift out of the final and go around. Below 1 (the landing
-  // itself stays better), and at 0.6 a 1/4-mile final (0.6 of half the goal
+  // itself stays better); at 0.6 a 1/4-mile final (0.6 of half the goal
   // value) is worth less than well-trodden pattern cells while a 1.2 km one
-  // (1.2) beats them all. 0: off (the paper).
-  double goal_established_fraction = 0.6;     // in [0, 1); the default since #14 measured it (README)
+  // (1.2) beats them all. 0: off (the paper, and the default).
+  double goal_established_fraction = 0.0;     // in [0, 1); off by default: 0.6 measured no better over 50 paired episodes (README)
   double collision_value = -1.0;  // also the value a virtual-loss visit counts as
   double boundary_value = -1.0;
 };

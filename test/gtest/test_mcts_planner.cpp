@@ -362,7 +362,7 @@ TEST(MctsPlanner, AMoveThatStaysEstablishedIsWorthItsLanding) {
   Models m;
   sorts::PlannerConfig c;
   c.max_iterations = 300;
-  EXPECT_EQ(c.goal_established_fraction, 0.6);  // the default
+  c.goal_established_fraction = 0.6;
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
   const sorts::Decision d = planner.plan(single(on_final_08(1, 2500.0, true)));
   const sorts::SearchTree& t = planner.tree();
