@@ -23,7 +23,7 @@ planner:
   goal_value: 2.0                 # above every cost-map value (those are in [0, 1])
   goal_full_final_m: 1200.0       # landings from a shorter established final are worth less (#14, paired seeds in the README); 0: off (the paper)
   goal_short_final_fraction: 0.5  # ... a 1/4-mile final's landing is worth this share of goal_value
-  goal_established_fraction: 0.0  # > 0: an aircraft established on a final that can still land is worth this share of that landing (when above its cost-map value); 0: off (the paper); 0.6 measured no better on 50 paired episodes (#14, README)
+  goal_established_fraction: 0.0  # > 0: an aircraft established on a final that can still land is worth this share of that landing (when above its cost-map value); 0: off (the paper); 0.6 measured no better on 46-50 paired episodes per M (#14, README)
   collision_value: -1.0
   boundary_value: -1.0
 

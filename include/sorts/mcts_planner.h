@@ -125,7 +125,7 @@ struct PlannerConfig {
   // itself stays better); at 0.6 a 1/4-mile final (0.6 of half the goal
   // value) is worth less than well-trodden pattern cells while a 1.2 km one
   // (1.2) beats them all. 0: off (the paper, and the default).
-  double goal_established_fraction = 0.0;     // in [0, 1); off by default: 0.6 measured no better over 50 paired episodes (README)
+  double goal_established_fraction = 0.0;     // in [0, 1); off by default: 0.6 measured no better over 46-50 paired episodes per M (README)
   double collision_value = -1.0;  // also the value a virtual-loss visit counts as
   double boundary_value = -1.0;
 };
