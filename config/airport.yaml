@@ -69,6 +69,12 @@ airport:
     exit_speed_mps: 8.0             # ~15 kt at a taxiway turn-off
     strip_half_width_m: 60.0        # from the centreline, and as far beyond each end: the 100 ft wide
                                     # runway, its taxiway turn-offs and ADS-B position error
+    calm_wind_kt: 5.0               # the runway in use: at and above this wind the runway most nearly
+                                    # into the wind, below it the calm-wind runway (FAA JO 7110.65,
+                                    # 3-5-1: "use the runway most nearly aligned with the wind when
+                                    # 5 knots or more or the 'calm wind' runway when less than 5 knots";
+                                    # AC 90-66C: at a non-towered airport the runway most nearly aligned
+                                    # with the wind). Self-play's runway:= names the calm-wind runway.
   runways:
     - name: "08"
       threshold_m: [0.0, 0.0]

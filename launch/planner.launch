@@ -1,7 +1,9 @@
 <!-- One planner (sorts_planner) for one autonomous aircraft, in namespace
      planner_<aircraft_id>. Include it once per autonomous aircraft. It reads
      /airport (airport.launch), subscribes to /traffic and answers decision
-     pictures on /aircraft_command; telemetry on /planner_decision. -->
+     pictures on /aircraft_command; telemetry on /planner_decision. The wind
+     comes with each picture (Traffic.wind); the cost map's slice is that of
+     the runway in use (traffic_runway, else the goal runway). -->
 <launch>
   <arg name="aircraft_id" doc="AircraftState.id of the aircraft this planner flies"/>
   <arg name="planner" default="sorts" doc="sorts | baseline"/>
@@ -22,7 +24,6 @@
        doc="p_r kernel temperature while the pattern circuit guides (base, final, after a missed landing) [m]"/>
   <arg name="reference_circuit_zone" default="2500.0"
        doc="the last metres of the arrival path (and after its end) guided by the runway's pattern circuit [m]; 0: never"/>
-  <arg name="wind" default="[0.0, 0.0]" doc="wind [x, y] in map, m/s (intent queries, cost-map layer)"/>
   <arg name="tree_markers" default="false" doc="publish the ego's explored futures on /planner_tree_markers"/>
   <arg name="planner_config" default="$(find sorts)/config/planner.yaml"/>
   <arg name="output" default="screen"/>
@@ -49,7 +50,6 @@
       <param name="reference/circuit_zone_m" value="$(arg reference_circuit_zone)"/>
       <param name="reference/vertical_weight" value="$(arg reference_vertical_weight)"/>
       <param name="reference/circuit_temperature_m" value="$(arg reference_circuit_temperature)"/>
-      <rosparam param="wind" subst_value="true">$(arg wind)</rosparam>
       <param name="tree_markers" value="$(arg tree_markers)"/>
     </node>
   </group>

@@ -18,7 +18,11 @@
   <arg name="budget" default="1000" doc="planner searches per decision"/>
   <arg name="planner_config" default="$(find sorts)/config/planner.yaml" doc="the planners' constants (~config/planner, ~config/baseline)"/>
   <arg name="scenario" default="" doc="scenario YAML (empty: random scenarios from the seed)"/>
-  <arg name="runway" default="26" doc="goal runway of random scenarios"/>
+  <arg name="runway" default="26" doc="calm-wind runway of random scenarios (from calm_wind_kt on, config/airport.yaml, they land on the runway most nearly into the wind)"/>
+  <arg name="wind_kt" default="0.0" doc="steady wind of random scenarios [kt] (0: calm)"/>
+  <arg name="wind_from_deg" default="0.0" doc="... blowing from this compass direction [deg] (map x east, y north)"/>
+  <arg name="gust_kt" default="0.0" doc="gust strength [kt]: std of each horizontal gust component (0: steady air)"/>
+  <arg name="random_wind" default="false" doc="each random scenario draws its own wind (config/random_wind.yaml; not with wind_kt / gust_kt)"/>
   <arg name="compass" default="false" doc="random scenarios spawn at the 8 compass directions only"/>
   <arg name="max_episode_s" default="1200.0" doc="timeout per episode [sim s]"/>
   <arg name="decision_deadline" default="10.0" doc="wall seconds the simulator waits for each planner"/>
@@ -144,6 +148,10 @@
     <param name="separation_m" value="$(arg separation)"/>
     <param name="scenario" value="$(arg scenario)"/>
     <param name="runway" value="$(arg runway)"/>
+    <param name="wind_kt" value="$(arg wind_kt)"/>
+    <param name="wind_from_deg" value="$(arg wind_from_deg)"/>
+    <param name="gust_kt" value="$(arg gust_kt)"/>
+    <param name="random_wind" value="$(arg random_wind)"/>
     <param name="compass" value="$(arg compass)"/>
     <param name="max_episode_s" value="$(arg max_episode_s)"/>
     <param name="planner_config" value="$(arg planner_config)"/>

@@ -36,6 +36,8 @@ struct RunwayUse {
   double exit_speed = 8.0;         // [m/s] ground speed at the turn-off
   double strip_half_width = 60.0;  // [m] this close to the centreline, between the ends (with the same
                                    // margin beyond them), an aircraft is on the runway
+  double calm_wind = 2.572;        // [m/s] (5 kt) below this the calm-wind runway is in use, at and above
+                                   // it the runway with the most headwind
 };
 
 struct Runway {
@@ -48,6 +50,9 @@ struct Runway {
   Eigen::Vector2d direction() const;     // unit vector of the landing direction
   Eigen::Vector2d pattern_normal() const;  // unit vector from the runway towards the pattern side
   Eigen::Vector2d departure_end() const;
+  // Headwind component of a wind (air-mass velocity [m/s]) for an aircraft
+  // landing on it: positive against the landing direction.
+  double headwind(const Eigen::Vector2d& wind) const { return -wind.dot(direction()); }
 };
 
 // Corners of a runway's rectangular traffic pattern, in flying order.
@@ -93,6 +98,12 @@ struct Airport {
   bool on_runway(int runway, const Eigen::Vector2d& xy) const;
   // Do two runway indices name the same strip (a runway and its reciprocal)?
   bool same_strip(int a, int b) const;
+  // The runway in use for a steady wind (air-mass velocity in map [m/s]):
+  // `calm_runway` when the wind is below RunwayUse::calm_wind, otherwise the
+  // runway with the most headwind (ties: the lower index). Throws
+  // std::out_of_range for a bad calm_runway and std::invalid_argument for a
+  // non-finite wind.
+  int runway_in_use(const Eigen::Vector2d& wind, int calm_runway) const;
   // Has it left the off-track boundary?
   bool outside_boundary(const Eigen::Vector3d& position) const;
   // The point on the spawn ring at `bearing`.

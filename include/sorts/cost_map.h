@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "sorts/airport.h"
+
 namespace sorts {
 
 class CostMap {
@@ -58,5 +60,13 @@ class CostMap {
   std::vector<double> band_edges_;
   std::vector<uint8_t> values_;
 };
+
+// The wind slice that holds the traffic of `runway` in use. The map sorts
+// samples by the sign of the wind along x, and pilots land into the wind:
+// a runway landed towards -x (26) is in use with wind_x >= 0 (+1), one
+// landed towards +x (08) with wind_x < 0 (-1). The planner picks its slice
+// by the runway in use, not by the wind: in calm air (wind_x = 0) the wind
+// sign would always name runway 26's traffic.
+inline int wind_sign_for_runway(const Runway& runway) { return runway.direction().x() < 0.0 ? +1 : -1; }
 
 }  // namespace sorts

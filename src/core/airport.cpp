@@ -52,6 +52,19 @@ bool Airport::same_strip(int a, int b) const {
          on_runway(b, runways.at(static_cast<size_t>(a)).threshold);
 }
 
+int Airport::runway_in_use(const Eigen::Vector2d& wind, int calm_runway) const {
+  runways.at(static_cast<size_t>(calm_runway));  // a bad index is an error in calm air too
+  if (!wind.allFinite()) throw std::invalid_argument("runway_in_use: wind is not finite");
+  // JO 7110.65 3-5-1 and AC 90-66C: the runway most nearly into the wind,
+  // the calm-wind runway below 5 kt.
+  if (wind.norm() < runway_use.calm_wind) return calm_runway;
+  int best = 0;
+  for (size_t i = 1; i < runways.size(); ++i) {
+    if (runways[i].headwind(wind) > runways[static_cast<size_t>(best)].headwind(wind)) best = static_cast<int>(i);
+  }
+  return best;
+}
+
 bool Airport::outside_boundary(const Eigen::Vector3d& position) const {
   return (position.head<2>() - reference_point).norm() > boundary_radius;
 }

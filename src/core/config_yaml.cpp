@@ -158,9 +158,11 @@ Airport airport_from_yaml(const std::string& text, const std::string& source) {
   airport.runway_use.occupancy = ru.number(u, "occupancy_s");
   airport.runway_use.exit_speed = ru.number(u, "exit_speed_mps");
   airport.runway_use.strip_half_width = ru.number(u, "strip_half_width_m");
+  airport.runway_use.calm_wind = units::knots(ru.number(u, "calm_wind_kt"));
   if (airport.runway_use.occupancy <= 0.0) throw ru.error("occupancy_s", "must be positive");
   if (airport.runway_use.exit_speed <= 0.0) throw ru.error("exit_speed_mps", "must be positive");
   if (airport.runway_use.strip_half_width <= 0.0) throw ru.error("strip_half_width_m", "must be positive");
+  if (airport.runway_use.calm_wind < 0.0) throw ru.error("calm_wind_kt", "must be >= 0");
 
   const YAML::Node runways = r.child(a, "runways");
   if (!runways.IsSequence() || runways.size() == 0) throw r.error("runways", "must be a non-empty list");

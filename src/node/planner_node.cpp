@@ -168,9 +168,12 @@ class PlannerNode {
       ROS_ERROR("sorts_planner %d: %s; not planning", aircraft_id_, goal_error_.c_str());
     }
 
-    std::vector<double> wind;
-    pnh_.param("wind", wind, std::vector<double>{0.0, 0.0});
-    if (wind.size() >= 2 && std::isfinite(wind[0]) && std::isfinite(wind[1])) wind_ = {wind[0], wind[1]};
+    // The wind comes with each traffic picture (Traffic.wind); a ~wind
+    // parameter from older launch files would be silently ignored, so say so.
+    if (pnh_.hasParam("wind")) {
+      ROS_WARN("sorts_planner %d: ~wind is no longer read: the wind comes with each traffic picture "
+               "(Traffic.wind, the flight simulator's steady wind)", aircraft_id_);
+    }
     track_timeout_s_ = pnh_.param("track_timeout_s", 5.0);
     tree_markers_ = pnh_.param("tree_markers", false);
     max_marker_edges_ = pnh_.param("max_marker_edges", 3000);
@@ -357,8 +360,17 @@ class PlannerNode {
     }
     const double t = msg.header.stamp.toSec();
     situation_.time = t;
-    situation_.wind = wind_;
-    situation_.wind_sign = wind_.x() >= 0.0 ? +1 : -1;
+    // The picture's steady wind for the intent queries (a non-finite one is
+    // refused: calm air instead); the cost map's slice of the runway in use.
+    const Eigen::Vector2d wind(msg.wind.x, msg.wind.y);
+    if (wind.allFinite()) {
+      situation_.wind = wind;
+    } else {
+      ROS_WARN_THROTTLE(10.0, "sorts_planner %d: the picture's wind is not finite; planning in calm air",
+                        aircraft_id_);
+      situation_.wind = Eigen::Vector2d::Zero();
+    }
+    situation_.wind_sign = sorts::wind_sign_for_runway(airport_.runways[static_cast<size_t>(traffic_runway_)]);
     situation_.agents.clear();
     bool have_ego = false;
     for (const sorts::AircraftState& a : msg.aircraft) {
@@ -445,6 +457,10 @@ class PlannerNode {
     tel.intent_calls = d.intent_calls;
     tel.intent_fallbacks = static_cast<int32_t>(intent_->stats().fallback_decisions);
     tel.latency_ms = d.latency_ms;
+    tel.wind.x = situation_.wind.x();
+    tel.wind.y = situation_.wind.y();
+    tel.traffic_runway = airport_.runways[static_cast<size_t>(traffic_runway_)].name;
+    tel.cost_map_wind_sign = static_cast<int8_t>(situation_.wind_sign);
     for (const sorts::ActionVisits& a : d.top) {
       tel.top_actions.push_back(a.primitive);
       tel.top_visits.push_back(a.visits);
@@ -519,7 +535,6 @@ class PlannerNode {
   int goal_runway_ = -1, traffic_runway_ = -1;
   bool ego_absent_ = false;
   bool ego_landed_ = false;
-  Eigen::Vector2d wind_ = Eigen::Vector2d::Zero();
   double track_timeout_s_ = 5.0;
   double last_picture_time_ = -1.0;
   bool goal_unread_ = true;  // the next decision reads ~runway / ~entry from the master

@@ -128,7 +128,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("pattern_side", &sorts::Runway::pattern_side)
       .def("direction", &sorts::Runway::direction)
       .def("pattern_normal", &sorts::Runway::pattern_normal)
-      .def("departure_end", &sorts::Runway::departure_end);
+      .def("departure_end", &sorts::Runway::departure_end)
+      .def("headwind", [](const sorts::Runway& r, double wx, double wy) { return r.headwind({wx, wy}); },
+           py::arg("wind_x"), py::arg("wind_y"));
 
   py::class_<sorts::PatternLegs>(m, "PatternLegs")
       .def_readonly("entry_start", &sorts::PatternLegs::entry_start)
@@ -145,7 +147,8 @@ PYBIND11_MODULE(_core, m) {
   py::class_<sorts::RunwayUse>(m, "RunwayUse")
       .def_readonly("occupancy", &sorts::RunwayUse::occupancy)
       .def_readonly("exit_speed", &sorts::RunwayUse::exit_speed)
-      .def_readonly("strip_half_width", &sorts::RunwayUse::strip_half_width);
+      .def_readonly("strip_half_width", &sorts::RunwayUse::strip_half_width)
+      .def_readonly("calm_wind", &sorts::RunwayUse::calm_wind);
 
   py::class_<Airport>(m, "Airport")
       .def_readonly("name", &Airport::name)
@@ -164,6 +167,11 @@ PYBIND11_MODULE(_core, m) {
       .def("pattern_altitude_msl", &Airport::pattern_altitude_msl)
       .def("runway_index", &Airport::runway_index, py::arg("name"))
       .def("entry_index", &Airport::entry_index, py::arg("name"))
+      .def("runway_in_use",
+           [](const Airport& a, double wx, double wy, int calm_runway) {
+             return a.runway_in_use({wx, wy}, calm_runway);
+           },
+           py::arg("wind_x"), py::arg("wind_y"), py::arg("calm_runway"))
       .def("in_goal",
            [](const Airport& a, int runway, double x, double y, double z, double heading) {
              return a.in_goal(runway, Eigen::Vector3d(x, y, z), heading);

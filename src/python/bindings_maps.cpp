@@ -61,6 +61,9 @@ void bind_maps(py::module_& m) {
       .def("__len__", &ReferencePathSet::size)
       .def_property_readonly("paths", &ReferencePathSet::paths);
 
+  m.def("wind_sign_for_runway", &sorts::wind_sign_for_runway, py::arg("runway"),
+        "The cost map's wind slice (+1 / -1) that holds the traffic of this runway in use.");
+
   py::class_<CostMap>(m, "CostMap")
       .def_static("load", &CostMap::load, py::arg("path"))
       .def_static("from_bytes",

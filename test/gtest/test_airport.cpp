@@ -1,5 +1,6 @@
 // The airport model loaded from config/airport.yaml, and its geometry.
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -101,4 +102,30 @@ TEST(Airport, MalformedConfigNamesTheSourceAndKey) {
   }
   EXPECT_THROW(sorts::airport_from_yaml("[1, 2", "broken.yaml"), std::runtime_error);
   EXPECT_THROW(sorts::load_airport("/nonexistent/airport.yaml"), std::runtime_error);
+}
+
+// The runway in use: the one most nearly into a wind of 5 kt or more (JO
+// 7110.65 3-5-1, AC 90-66C), the calm-wind runway below that.
+TEST(Airport, TheRunwayInUseIsTheHeadwindRunwayOutsideCalmAir) {
+  namespace u = sorts::units;
+  const sorts::Airport a = kbtp();
+  const int r08 = a.runway_index("08"), r26 = a.runway_index("26");
+  EXPECT_NEAR(a.runway_use.calm_wind, u::knots(5.0), 1e-9);
+  // Calm air, and a 4 kt tailwind on the calm runway: the calm-wind runway stays.
+  for (int calm : {r08, r26}) {
+    EXPECT_EQ(a.runway_in_use(Eigen::Vector2d::Zero(), calm), calm);
+    const sorts::Runway& rc = a.runways[static_cast<size_t>(calm)];
+    EXPECT_EQ(a.runway_in_use(u::knots(4.0) * rc.direction(), calm), calm);
+  }
+  // 10 kt from 260 (air moving towards 080: +x, 10 deg north): 26 has the headwind.
+  const Eigen::Vector2d from260 = u::knots(10.0) * Eigen::Vector2d(std::cos(u::deg(10.0)), std::sin(u::deg(10.0)));
+  EXPECT_GT(a.runways[static_cast<size_t>(r26)].headwind(from260), u::knots(9.8));
+  EXPECT_EQ(a.runway_in_use(from260, r08), r26);
+  EXPECT_EQ(a.runway_in_use(from260, r26), r26);
+  // 10 kt from 080: 08. A direct crosswind from the north (tie) keeps neither preference but the lower index.
+  EXPECT_EQ(a.runway_in_use(-from260, r26), r08);
+  EXPECT_EQ(a.runway_in_use(Eigen::Vector2d(1e-3, -u::knots(12.0)), r08), r26);
+  // Bad input: a clear error, not a runway.
+  EXPECT_THROW(a.runway_in_use(Eigen::Vector2d(std::nan(""), 0.0), r26), std::invalid_argument);
+  EXPECT_THROW(a.runway_in_use(Eigen::Vector2d::Zero(), 7), std::out_of_range);
 }

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sorts/config_yaml.h"
 #include "sorts/cost_map.h"
 
 #include <zlib.h>
@@ -171,4 +172,27 @@ TEST(CostMap, DefaultMapLoadsAndShowsTheRunway26Final) {
   // Eastbound there only the odd runway-08 departure in a calm (wind_x >= 0 by a hair) climbs out.
   EXPECT_LT(m.lookup(2300.0, 0.0, m.field_elevation() + 100.0, 0.0, 1.0),
             0.25 * m.lookup(2300.0, 0.0, m.field_elevation() + 100.0, kPi, 1.0));
+}
+
+// The slice of the runway in use holds that runway's final: the planner
+// picks it by runway, so in calm air a runway-08 arrival still values 08's
+// traffic, which a wind-sign slice (calm: wind_x = 0 -> +1) would not.
+TEST(CostMap, EachRunwaysSliceHoldsItsOwnFinal) {
+  const sorts::CostMap m = sorts::CostMap::load(std::string(SORTS_SOURCE_DIR) + "/config/cost_map.bin");
+  const sorts::Airport airport = sorts::load_airport(std::string(SORTS_SOURCE_DIR) + "/config/airport.yaml");
+  const sorts::Runway& r08 = airport.runways.at(static_cast<size_t>(airport.runway_index("08")));
+  const sorts::Runway& r26 = airport.runways.at(static_cast<size_t>(airport.runway_index("26")));
+  EXPECT_EQ(sorts::wind_sign_for_runway(r08), -1);
+  EXPECT_EQ(sorts::wind_sign_for_runway(r26), +1);
+  const double z = m.field_elevation() + 150.0;
+  // 2 km out on each final, flying the landing heading.
+  const Eigen::Vector2d on08 = r08.threshold - 2000.0 * r08.direction();
+  const Eigen::Vector2d on26 = r26.threshold - 2000.0 * r26.direction();
+  const double final08 = m.lookup(on08.x(), on08.y(), z, r08.landing_heading, sorts::wind_sign_for_runway(r08));
+  const double final26 = m.lookup(on26.x(), on26.y(), z, r26.landing_heading, sorts::wind_sign_for_runway(r26));
+  EXPECT_GT(final08, 0.3);
+  EXPECT_GT(final26, 0.3);
+  // ... and the other runway's slice barely knows that final.
+  EXPECT_LT(m.lookup(on08.x(), on08.y(), z, r08.landing_heading, sorts::wind_sign_for_runway(r26)), 0.25 * final08);
+  EXPECT_LT(m.lookup(on26.x(), on26.y(), z, r26.landing_heading, sorts::wind_sign_for_runway(r08)), 0.25 * final26);
 }

@@ -5,7 +5,8 @@ its state NaN gets no answer (the next answer is for the next good picture),
 a NaN state of another aircraft is ignored; a planner with an unknown runway
 stays up and silent; dynamic_reconfigure changes the budget; a baseline
 planner answers for its aircraft in fallback when its service misses the
-deadline."""
+deadline; the wind the planner plans with is the picture's, and its cost
+map slice that of its runway, in calm air too."""
 import math
 import time
 import unittest
@@ -49,12 +50,13 @@ class PlannerInput(Recording, unittest.TestCase):
         time.sleep(1.0)
         cls.t = 0
 
-    def picture(self, decision, ego=True, ego_nan=False, other_nan=False):
+    def picture(self, decision, ego=True, ego_nan=False, other_nan=False, wind=(0.0, 0.0)):
         type(self).t += 1
         t = self.t
         msg = Traffic(decision=decision)
         msg.header.stamp = rospy.Time(t)
         msg.header.frame_id = "map"
+        msg.wind.x, msg.wind.y = wind
         if ego:
             s = state(7, t, -6000.0, 0.0, 0.0)
             if ego_nan:
@@ -146,6 +148,33 @@ class PlannerInput(Recording, unittest.TestCase):
             self.assertEqual(t.intent_calls, 1)
         self.assertGreaterEqual(len(base), 3)
         self.assertEqual([t.intent_fallbacks for t in base], list(range(1, len(base) + 1)))
+
+    def test_wind_comes_with_the_picture_and_the_cost_map_slice_with_the_runway(self):
+        # Aircraft 7 lands on 08 (planner.launch's default runway). A wind
+        # from the east: the intent queries' wind is the picture's, and the
+        # cost map's slice is runway 08's traffic (-1).
+        stamp = self.picture(True, wind=(-5.0, 0.5))
+        tel = self.telemetry_for(stamp)
+        self.assertAlmostEqual(tel.wind.x, -5.0, places=6)
+        self.assertAlmostEqual(tel.wind.y, 0.5, places=6)
+        self.assertEqual(tel.traffic_runway, "08")
+        self.assertEqual(tel.cost_map_wind_sign, -1)
+        # Calm air: still 08's slice (the wind's sign, x = 0, would name 26's traffic).
+        tel = self.telemetry_for(self.picture(True))
+        self.assertEqual((tel.wind.x, tel.wind.y), (0.0, 0.0))
+        self.assertEqual(tel.cost_map_wind_sign, -1)
+        # The episode manager names runway 26 in a westerly: 26's slice from the next decision on.
+        rospy.set_param("/planner_7/sorts_planner/runway", "26")
+        rospy.set_param("/planner_7/sorts_planner/entry", "E")
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline:
+            tel = self.telemetry_for(self.picture(True, wind=(5.0, 0.0)))
+            if tel.traffic_runway == "26":
+                break
+        self.assertEqual(tel.traffic_runway, "26")
+        self.assertEqual(tel.cost_map_wind_sign, +1)
+        self.assertAlmostEqual(tel.wind.x, 5.0, places=6)
+        self.assertTrue(rosnode.rosnode_ping("/planner_7/sorts_planner", max_count=1))
 
 
 if __name__ == "__main__":

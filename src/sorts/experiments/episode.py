@@ -56,7 +56,8 @@ class AircraftSpec:
 class Scenario:
     name: str
     aircraft: list
-    wind: tuple = (0.0, 0.0, 0.0)        # [m/s] air motion in map
+    wind: tuple = (0.0, 0.0, 0.0)        # [m/s] steady air motion in map
+    gust_std: float = 0.0                # [m/s] gust strength (std of each horizontal component; 0: steady)
 
     def autonomous(self):
         return [a for a in self.aircraft if a.role == AUTONOMOUS]
@@ -83,15 +84,25 @@ def sector_name(airport, bearing):
 
 
 def random_scenario(airport, agents, seed, runway="26", compass=False, min_separation_deg=30.0,
-                    entry_altitude_agl=None, airspeed=80 * KT, name=None, humans=0):
+                    entry_altitude_agl=None, airspeed=80 * KT, name=None, humans=0, wind=(0.0, 0.0, 0.0),
+                    gust_std=0.0):
     """M autonomous aircraft on the spawn ring at distinct random bearings
     (or distinct compass directions), at pattern-entry altitude, heading for
-    the airport, all landing on `runway` via the reference path of their entry
-    direction; then `humans` human aircraft (ids M .. M + K - 1, flown by
-    the reactive pilot model in self-play) drawn the same way after them, so
-    the autonomous aircraft of a seed are the same with and without them."""
-    if airport.runway_index(runway) < 0:
+    the airport, all landing on the runway in use via the reference path of
+    their entry direction; then `humans` human aircraft (ids M .. M + K - 1,
+    flown by the reactive pilot model in self-play) drawn the same way after
+    them, so the autonomous aircraft of a seed are the same with and without
+    them. The runway in use is the airport's for the steady `wind` [m/s, map]
+    (the one most nearly into it), `runway` (the calm-wind runway) in calm
+    air; the wind changes nothing else, so a seed's aircraft are the same in
+    any wind."""
+    calm = airport.runway_index(runway)
+    if calm < 0:
         raise ValueError("unknown runway %r (airport has %s)" % (runway, [r.name for r in airport.runways]))
+    wind = (tuple(float(v) for v in wind) + (0.0, 0.0, 0.0))[:3]
+    if not all(math.isfinite(v) for v in wind) or not (math.isfinite(gust_std) and gust_std >= 0.0):
+        raise ValueError("wind must be finite and gust_std >= 0, not %r, %r" % (wind, gust_std))
+    runway = airport.runways[airport.runway_in_use(wind[0], wind[1], calm)].name
     if agents < 1:
         raise ValueError("need at least one aircraft")
     if humans < 0:
@@ -122,7 +133,7 @@ def random_scenario(airport, agents, seed, runway="26", compass=False, min_separ
         inbound = math.atan2(airport.reference_point[1] - p[1], airport.reference_point[0] - p[0])
         aircraft.append(AircraftSpec(i, AUTONOMOUS if i < agents else HUMAN, (float(p[0]), float(p[1]), z), inbound,
                                      airspeed, runway, sector_name(airport, b)))
-    return Scenario(name or "random_%d" % seed, aircraft)
+    return Scenario(name or "random_%d" % seed, aircraft, wind, float(gust_std))
 
 
 def _resolve(path_text):
@@ -135,7 +146,7 @@ def _resolve(path_text):
 
 
 def load_scenario(path):
-    """A scenario YAML: {name, wind: [x, y, z], aircraft: [{id, role, position,
+    """A scenario YAML: {name, wind: [x, y, z] (m/s, map), gust_kt, aircraft: [{id, role, position,
     heading_deg, airspeed_kt, runway, entry, script_file, script_aircraft_id,
     pilot_seed}]} (pilot_seed: which pilot the pilot model flies a human
     aircraft with; default: one per run seed, the same in every episode).
@@ -168,8 +179,14 @@ def load_scenario(path):
     ids = [a.id for a in out]
     if len(set(ids)) != len(ids):
         raise ValueError("%s: duplicate aircraft ids %s" % (path, ids))
-    wind = tuple(float(v) for v in doc.get("wind", (0.0, 0.0, 0.0)))
-    return Scenario(str(doc.get("name", path)), out, (wind + (0.0, 0.0, 0.0))[:3])
+    try:
+        wind = tuple(float(v) for v in doc.get("wind", (0.0, 0.0, 0.0)))
+        gust_std = float(doc.get("gust_kt", 0.0)) * KT
+    except (TypeError, ValueError):
+        raise ValueError("%s: wind must be [x, y(, z)] in m/s and gust_kt a number" % path) from None
+    if not 2 <= len(wind) <= 3 or not all(math.isfinite(v) for v in wind + (gust_std,)) or gust_std < 0.0:
+        raise ValueError("%s: wind must be finite [x, y(, z)] in m/s and gust_kt >= 0" % path)
+    return Scenario(str(doc.get("name", path)), out, (wind + (0.0, 0.0, 0.0))[:3], gust_std)
 
 
 def _course(state):

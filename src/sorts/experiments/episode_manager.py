@@ -19,6 +19,7 @@ A progress line per episode goes to the console. Re-running with the same argume
 folder continues where a run stopped.
 """
 
+import math
 import os
 
 import numpy as np
@@ -26,7 +27,7 @@ import rospy
 
 from sorts.maps import airport as airport_model
 from sorts.experiments import episode, results, sim_episode
-from sorts.maps import reference_paths
+from sorts.maps import reference_paths, wind
 from sorts.paths import config_path
 from sorts.pilot import profiles
 
@@ -48,7 +49,8 @@ class EpisodeManager:
         self.first_episode = int(p("~first_episode", 0))  # a shard runs [first, first + episodes)
         self.seed = int(p("~seed", 1))
         self.scenario_file = self.from_launch_dir(str(p("~scenario", "")))
-        self.runway = str(p("~runway", "26"))
+        self.runway = str(p("~runway", "26"))   # the calm-wind runway of random scenarios
+        self.wind, self.gust_std, self.random_wind = self.wind_args(p)
         self.compass = bool(p("~compass", False))
         self.separation = float(p("~separation_m", 500.0))
         self.max_episode = float(p("~max_episode_s", 1200.0))
@@ -73,12 +75,39 @@ class EpisodeManager:
                   # The simulator's, as roslaunch set it before any node started.
                   "decision_period_s": float(p("/flight_sim/decision_period", 10.0)),
                   # Which constants file the planners read ("" for the package's own).
-                  "planner_config": self.planner_config_name(str(p("~planner_config", "")))}
+                  "planner_config": self.planner_config_name(str(p("~planner_config", ""))),
+                  "wind_kt": float(p("~wind_kt", 0.0)), "wind_from_deg": float(p("~wind_from_deg", 0.0)),
+                  "gust_kt": float(p("~gust_kt", 0.0)),
+                  "random_wind": self.random_wind.as_dict() if self.random_wind else False}
         self.store = results.ResultStore(self.out, config)
 
         self.sim = sim_episode.SimulatorClient(bool(p("~wait_for_intent", False)),
                                                int(p("~wait_for_planners", self.agents)), self.wall_limit,
                                                self.planner_ns, int(p("~planner_failure_decisions", 3)))
+
+    def wind_args(self, p):
+        """The wind of the run's episodes from ~wind_kt, ~wind_from_deg,
+        ~gust_kt (one wind for every random scenario) or ~random_wind (each
+        draws its own, config/random_wind.yaml or ~random_wind_file): (steady
+        wind (x, y, 0) [m/s], gust_std [m/s], RandomWind or None). A scenario
+        file brings its own wind: a wind argument with one is an error, not
+        silently ignored."""
+        try:
+            speed, from_deg, gust = (float(p(k, 0.0)) for k in ("~wind_kt", "~wind_from_deg", "~gust_kt"))
+        except (TypeError, ValueError):
+            raise ValueError("~wind_kt, ~wind_from_deg and ~gust_kt must be numbers")
+        if not (math.isfinite(gust) and 0.0 <= gust <= wind.MAX_WIND_KT):
+            raise ValueError("~gust_kt must be 0-%g kt, not %r" % (wind.MAX_WIND_KT, gust))
+        xy = wind.from_compass(speed, from_deg)  # a clear error on a bad speed or direction
+        random_wind = None
+        if bool(p("~random_wind", False)):
+            if speed or gust:
+                raise ValueError("random_wind draws each episode's wind: give it without wind_kt / gust_kt")
+            random_wind = wind.load_random_wind(str(p("~random_wind_file", "")) or None)
+        if self.scenario_file and (speed or gust or random_wind):
+            raise ValueError("scenario %s brings its own wind (its 'wind' and 'gust_kt'); wind_kt, gust_kt and "
+                             "random_wind are for random scenarios" % self.scenario_file)
+        return (xy[0], xy[1], 0.0), gust * wind.KT, random_wind
 
     @staticmethod
     def from_launch_dir(path):
@@ -102,8 +131,14 @@ class EpisodeManager:
     def scenario(self, index):
         if self.scenario_file:
             return episode.load_scenario(self.scenario_file)
-        return episode.random_scenario(self.airport, self.agents, episode.episode_seed(self.seed, index),
-                                       runway=self.runway, compass=self.compass, humans=self.humans)
+        seed = episode.episode_seed(self.seed, index)
+        steady, gust = self.random_wind.draw(seed) if self.random_wind else (self.wind, self.gust_std)
+        sc = episode.random_scenario(self.airport, self.agents, seed, runway=self.runway, compass=self.compass,
+                                     humans=self.humans, wind=steady, gust_std=gust)
+        if self.random_wind:   # the scenario column says which wind each episode drew
+            sc.name += " wind %s rwy %s" % (wind.describe(steady, gust).replace(" ", "_"),
+                                            sc.aircraft[0].runway)
+        return sc
 
     def reference(self, spec):
         path = reference_paths.lookup(self.paths, self.airport, "arrival", spec.runway, spec.entry)
@@ -173,6 +208,14 @@ class EpisodeManager:
 
     # ---- the run -----------------------------------------------------------------------
     def run(self):
+        if self.random_wind:
+            rospy.loginfo("episode_manager: each episode draws its wind (%s); the runway in use follows it "
+                          "(calm: runway %s)", self.random_wind.as_dict(), self.runway)
+        elif not self.scenario_file:
+            calm = self.airport.runway_index(self.runway)
+            if calm >= 0:
+                rospy.loginfo("episode_manager: wind %s: runway %s in use", wind.describe(self.wind, self.gust_std),
+                              self.airport.runways[self.airport.runway_in_use(self.wind[0], self.wind[1], calm)].name)
         done = set(self.store.done_episodes())
         if done:
             rospy.loginfo("episode_manager: %s holds %d finished episodes; continuing", self.out, len(done))

@@ -266,7 +266,7 @@ class SimulatorClient:
         self.simulator = self.node_uri(SIMULATOR_NODE)
         if self.simulator is None:
             raise SimulatorRestarted("no simulator node %s" % SIMULATOR_NODE)
-        reply = self.call(self.reset, wind=list(sc.wind), gust_std=0.0, seed=seed, hold=True)
+        reply = self.call(self.reset, wind=list(sc.wind), gust_std=float(sc.gust_std), seed=seed, hold=True)
         if not reply.ok:
             raise RuntimeError("simulator reset refused: %s" % reply.message)
         while not self.pictures.empty():  # pictures of the previous episode

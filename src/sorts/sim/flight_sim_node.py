@@ -429,6 +429,8 @@ class FlightSimNode:
             traffic.header.stamp, traffic.header.frame_id = stamp, self.airport.frame_id
             traffic.aircraft = [state_message(s, stamp, self.airport.frame_id) for s in states]
             traffic.decision = decision
+            # The steady wind (the gusts are the air's, not a report's): planners' intent queries.
+            traffic.wind.x, traffic.wind.y, traffic.wind.z = (float(v) for v in self.sim.dynamics.wind.steady[:3])
             self.traffic_pub.publish(traffic)
         if self.tf is not None and states:
             transforms = []

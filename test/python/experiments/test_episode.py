@@ -238,3 +238,35 @@ def test_scenario_files(tmp_path):
     bad.write_text("aircraft: [")
     with pytest.raises(ValueError, match="not valid YAML"):
         episode.load_scenario(str(bad))
+
+
+def test_random_scenarios_land_into_the_wind_with_the_same_aircraft(kbtp):
+    from sorts.maps import wind
+
+    calm = episode.random_scenario(kbtp, 3, seed=11, runway="26")
+    assert {a.runway for a in calm.aircraft} == {"26"} and calm.wind == (0.0, 0.0, 0.0)
+    east = wind.from_compass(10.0, 80.0) + (0.0,)
+    windy = episode.random_scenario(kbtp, 3, seed=11, runway="26", wind=east, gust_std=2.0)
+    assert {a.runway for a in windy.aircraft} == {"08"}          # the headwind runway
+    assert windy.wind == pytest.approx(east) and windy.gust_std == 2.0
+    # The wind changes nothing else: the same aircraft, paired with the calm run.
+    assert [(a.position, a.heading, a.entry) for a in windy.aircraft] == \
+        [(a.position, a.heading, a.entry) for a in calm.aircraft]
+    # A light wind (< 5 kt) keeps the calm-wind runway.
+    light = episode.random_scenario(kbtp, 3, seed=11, runway="26", wind=wind.from_compass(4.0, 80.0))
+    assert {a.runway for a in light.aircraft} == {"26"}
+    with pytest.raises(ValueError, match="wind must be finite"):
+        episode.random_scenario(kbtp, 2, seed=1, wind=(float("nan"), 0.0))
+
+
+def test_scenario_files_bring_their_gusts(tmp_path):
+    f = tmp_path / "g.yaml"
+    f.write_text("wind: [-5, 0]\ngust_kt: 4\naircraft:\n  - {id: 0, position: [9000, 0, 835], runway: '08'}\n")
+    sc = episode.load_scenario(str(f))
+    assert sc.wind == (-5.0, 0.0, 0.0) and sc.gust_std == pytest.approx(4 * 1852.0 / 3600.0)
+    f.write_text("wind: [1, 2, 3, 4]\naircraft:\n  - {id: 0, position: [9000, 0, 835]}\n")
+    with pytest.raises(ValueError, match="wind must be"):
+        episode.load_scenario(str(f))
+    f.write_text("wind: [0, 0]\ngust_kt: -1\naircraft:\n  - {id: 0, position: [9000, 0, 835]}\n")
+    with pytest.raises(ValueError, match="gust_kt >= 0"):
+        episode.load_scenario(str(f))
