@@ -195,6 +195,7 @@ install(PROGRAMS
   scripts/pilot_model
   scripts/user_study
   scripts/launch_message
+  scripts/adsb_layer
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Tests ------------------------------------------------------------------------
@@ -235,4 +236,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/pilot_view_screenshot.test)
   add_rostest(test/rostest/user_study.test)
   add_rostest(test/rostest/planner_failure.test)
+  add_rostest(test/rostest/adsb_layer.test)
 endif()

@@ -25,6 +25,8 @@
   <arg name="reference_circuit_zone" default="2500.0"
        doc="the last metres of the arrival path (and after its end) guided by the runway's pattern circuit [m]; 0: never"/>
   <arg name="tree_markers" default="false" doc="publish the ego's explored futures on /planner_tree_markers"/>
+  <arg name="adsb" default="false" doc="see the other aircraft through the ADS-B layer (/adsb/traffic_ID, scripts/adsb_layer) instead of /traffic"/>
+  <arg name="coast_s" default="15.0" doc="with adsb: predict an aircraft missing from the pictures on for this long [s]"/>
   <arg name="planner_config" default="$(find sorts)/config/planner.yaml"/>
   <arg name="output" default="screen"/>
   <arg name="respawn" default="false" doc="restart the node when it dies (self-play: its aircraft fails that episode, the next one has it back)"/>
@@ -51,6 +53,8 @@
       <param name="reference/vertical_weight" value="$(arg reference_vertical_weight)"/>
       <param name="reference/circuit_temperature_m" value="$(arg reference_circuit_temperature)"/>
       <param name="tree_markers" value="$(arg tree_markers)"/>
+      <param name="traffic_topic" value="$(eval '/adsb/traffic_%d' % int(aircraft_id) if adsb else '/traffic')"/>
+      <param name="coast_s" value="$(eval coast_s if adsb else 0.0)"/>
     </node>
   </group>
 </launch>

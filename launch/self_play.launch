@@ -23,6 +23,8 @@
   <arg name="wind_from_deg" default="0.0" doc="... blowing from this compass direction [deg] (map x east, y north)"/>
   <arg name="gust_kt" default="0.0" doc="gust strength [kt]: std of each horizontal gust component (0: steady air)"/>
   <arg name="random_wind" default="false" doc="each random scenario draws its own wind (config/random_wind.yaml; not with wind_kt / gust_kt)"/>
+  <arg name="adsb" default="false" doc="planners see the other aircraft through the ADS-B layer (config/adsb.yaml); the judge sees true state"/>
+  <arg name="adsb_config" default="$(find sorts)/config/adsb.yaml" doc="the ADS-B layer's noise, latency and losses"/>
   <arg name="compass" default="false" doc="random scenarios spawn at the 8 compass directions only"/>
   <arg name="max_episode_s" default="1200.0" doc="timeout per episode [sim s]"/>
   <arg name="decision_deadline" default="10.0" doc="wall seconds the simulator waits for each planner"/>
@@ -49,6 +51,13 @@
     <param name="runway" value="$(arg runway)"/>
   </node>
 
+  <!-- What the planners see with adsb:=true: one picture per autonomous aircraft, itself exact, the others as
+       ADS-B reports them; re-seeded every episode by the episode manager (~episode_seed). -->
+  <node if="$(arg adsb)" pkg="sorts" type="adsb_layer" name="adsb_layer" output="screen" required="true">
+    <param name="config_file" value="$(arg adsb_config)"/>
+    <param name="viewers" value="$(arg agents)"/>
+  </node>
+
   <!-- Not required: should the service die, planners go on with uniform p_theta and count fallbacks. -->
   <include if="$(arg intent)" file="$(find sorts)/launch/intent_service.launch">
     <arg name="required" value="false"/>
@@ -62,6 +71,7 @@
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
     <arg name="planner_config" value="$(arg planner_config)"/>
+    <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 1)" file="$(find sorts)/launch/planner.launch">
@@ -72,6 +82,7 @@
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
     <arg name="planner_config" value="$(arg planner_config)"/>
+    <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 2)" file="$(find sorts)/launch/planner.launch">
@@ -82,6 +93,7 @@
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
     <arg name="planner_config" value="$(arg planner_config)"/>
+    <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 3)" file="$(find sorts)/launch/planner.launch">
@@ -92,6 +104,7 @@
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
     <arg name="planner_config" value="$(arg planner_config)"/>
+    <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 4)" file="$(find sorts)/launch/planner.launch">
@@ -102,6 +115,7 @@
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
     <arg name="planner_config" value="$(arg planner_config)"/>
+    <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 5)" file="$(find sorts)/launch/planner.launch">
@@ -112,6 +126,7 @@
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
     <arg name="planner_config" value="$(arg planner_config)"/>
+    <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 6)" file="$(find sorts)/launch/planner.launch">
@@ -122,6 +137,7 @@
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
     <arg name="planner_config" value="$(arg planner_config)"/>
+    <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
   </include>
   <include if="$(eval agents > 7)" file="$(find sorts)/launch/planner.launch">
@@ -132,6 +148,7 @@
     <arg name="separation_margin" value="$(arg separation_margin)"/>
     <arg name="intent_deadline_ms" value="$(arg intent_deadline_ms)"/>
     <arg name="planner_config" value="$(arg planner_config)"/>
+    <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
   </include>
 
@@ -152,6 +169,8 @@
     <param name="wind_from_deg" value="$(arg wind_from_deg)"/>
     <param name="gust_kt" value="$(arg gust_kt)"/>
     <param name="random_wind" value="$(arg random_wind)"/>
+    <param name="adsb" value="$(arg adsb)"/>
+    <param name="adsb_config" value="$(arg adsb_config)"/>
     <param name="compass" value="$(arg compass)"/>
     <param name="max_episode_s" value="$(arg max_episode_s)"/>
     <param name="planner_config" value="$(arg planner_config)"/>

@@ -14,3 +14,4 @@ int32[] top_visits            # ... and their visit counts
 geometry_msgs/Vector3 wind    # the wind it planned with (the picture's) [m/s]
 string traffic_runway         # the runway in use it assumed for the traffic (its goal runway unless ~traffic_runway)
 int8 cost_map_wind_sign       # the cost map's slice it valued with: that runway's (+1: 26's traffic, -1: 08's)
+int32[] coasted               # other aircraft missing from the picture (an ADS-B gap), predicted on from their last report

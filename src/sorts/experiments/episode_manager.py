@@ -51,6 +51,12 @@ class EpisodeManager:
         self.scenario_file = self.from_launch_dir(str(p("~scenario", "")))
         self.runway = str(p("~runway", "26"))   # the calm-wind runway of random scenarios
         self.wind, self.gust_std, self.random_wind = self.wind_args(p)
+        # Planners see the others through the ADS-B layer (self_play adsb:=true); its noise is part of the run.
+        self.adsb = None
+        if bool(p("~adsb", False)):
+            from sorts.traffic import adsb_layer
+            self.adsb = adsb_layer.load_config(str(p("~adsb_config", "")) or None)
+        self.adsb_ns = str(p("~adsb_namespace", "/adsb_layer"))
         self.compass = bool(p("~compass", False))
         self.separation = float(p("~separation_m", 500.0))
         self.max_episode = float(p("~max_episode_s", 1200.0))
@@ -78,7 +84,8 @@ class EpisodeManager:
                   "planner_config": self.planner_config_name(str(p("~planner_config", ""))),
                   "wind_kt": float(p("~wind_kt", 0.0)), "wind_from_deg": float(p("~wind_from_deg", 0.0)),
                   "gust_kt": float(p("~gust_kt", 0.0)),
-                  "random_wind": self.random_wind.as_dict() if self.random_wind else False}
+                  "random_wind": self.random_wind.as_dict() if self.random_wind else False,
+                  "adsb": self.adsb.as_dict() if self.adsb else False}
         self.store = results.ResultStore(self.out, config)
 
         self.sim = sim_episode.SimulatorClient(bool(p("~wait_for_intent", False)),
@@ -154,6 +161,8 @@ class EpisodeManager:
             rospy.set_param("%s/aircraft_%d" % (self.pilot_ns, spec.id), {
                 "runway": spec.runway, "profile": self.human_profile, "seed": self.pilot_seed(spec, index)})
         seed = episode.episode_seed(self.seed, index)
+        if self.adsb:   # read by the layer at the episode's first picture, after the release
+            rospy.set_param(self.adsb_ns + "/episode_seed", seed)
         flown = self.sim.fly_episode(
             sc, seed, lambda: episode.EpisodeJudge(self.airport, sc, self.separation, self.max_episode),
             self.store.episode_path(index, ".lcm"), "episode %d" % index,

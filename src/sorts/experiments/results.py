@@ -38,7 +38,8 @@ INTERRUPTED_COLUMNS = ["episode", "attempt", "wall_time", "reason"]
 CONFIG_KEYS = {"agents": None, "planner": None, "seed": None, "scenario": None, "separation_m": None,
                "runway": None, "compass": None, "max_episode_s": None, "budget": None, "separation_margin_m": None,
                "humans": 0, "human_profile": "average", "decision_period_s": 10.0,
-               "planner_config": "", "wind_kt": 0.0, "wind_from_deg": 0.0, "gust_kt": 0.0, "random_wind": False}
+               "planner_config": "", "wind_kt": 0.0, "wind_from_deg": 0.0, "gust_kt": 0.0, "random_wind": False,
+               "adsb": False}
 
 
 def read_rows(path, columns, numeric, integer):

@@ -104,16 +104,29 @@ def node_pid(uri, caller, timeout=PING_TIMEOUT_S):
     return int(pid)
 
 
+def traffic_listeners(pubs, subs):
+    """Nodes that get the traffic pictures: subscribers of /traffic, and of
+    an /adsb/ topic published by a node that itself listens to /traffic
+    (the ADS-B layer's pictures, which it relays only once it is up)."""
+    direct = set(next((n for t, n in subs if t == "/traffic"), []))
+    relayed = set()
+    for topic, publishers in pubs:
+        if topic.startswith("/adsb/") and direct & set(publishers):
+            relayed |= set(next((n for t, n in subs if t == topic), []))
+    return direct | relayed
+
+
 def wait_for_commanders(count, timeout=120.0):
-    """Until `count` nodes publish /aircraft_command and listen to /traffic
-    (planners, the pilot model): an episode must not start before them, or
-    its first decisions would differ from run to run."""
+    """Until `count` nodes publish /aircraft_command and get the traffic
+    pictures (planners, the pilot model; through the ADS-B layer too): an
+    episode must not start before them, or its first decisions would differ
+    from run to run."""
     master = rosgraph.Master(rospy.get_name())
     deadline = time.monotonic() + timeout
     while count > 0 and not rospy.is_shutdown():
         pubs, subs, _ = master.getSystemState()
         commanders = set(next((n for t, n in pubs if t == "/aircraft_command"), []))
-        listeners = set(next((n for t, n in subs if t == "/traffic"), []))
+        listeners = traffic_listeners(pubs, subs)
         if len(commanders & listeners) >= count:
             return
         if time.monotonic() > deadline:

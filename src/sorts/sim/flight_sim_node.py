@@ -289,7 +289,8 @@ class FlightSimNode:
         """Lockstep: wait (up to ~decision_deadline) until every node that
         answers pictures (publishers of /aircraft_command, and of
         /flight_sim/judged with ~wait_for_judge) is connected both ways: it
-        receives /traffic and we receive its answers. A node registered with
+        receives /traffic (or, behind the ADS-B layer, the layer's /adsb/
+        pictures, while the layer receives /traffic) and we receive its answers. A node registered with
         the master may not be connected yet, and a picture or an answer sent
         before then is lost. Returns the nodes still missing."""
         me = rospy.get_name()
@@ -301,6 +302,10 @@ class FlightSimNode:
             try:
                 publishers = dict(master.getSystemState()[0])
                 _, _, bus = own.getBusInfo(me)
+                # Relays of the pictures (the ADS-B layer): nodes we send /traffic that publish /adsb/ topics.
+                direct = {b[1] for b in bus if b[4] == "/traffic" and b[2] == "o"}
+                relays = direct & {n for t, nodes in publishers.items() if t.startswith("/adsb/") for n in nodes}
+                relay_bus = {r: xmlrpc.client.ServerProxy(master.lookupNode(r)).getBusInfo(me)[2] for r in relays}
                 missing = []
                 for topic, needed in inputs.items():
                     if not needed:
@@ -309,7 +314,9 @@ class FlightSimNode:
                         if node == me:
                             continue
                         uri = master.lookupNode(node)
-                        gets_pictures = any(b[4] == "/traffic" and b[2] == "o" and b[1] == node for b in bus)
+                        gets_pictures = node in direct or any(
+                            b[2] == "o" and b[4].startswith("/adsb/") and b[1] == node
+                            for rb in relay_bus.values() for b in rb)
                         we_hear_it = any(b[4] == topic and b[2] == "i" and b[1] == uri for b in bus)
                         if not (gets_pictures and we_hear_it) and node not in missing:
                             missing.append(node)
