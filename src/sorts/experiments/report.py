@@ -20,6 +20,26 @@ COLUMNS = ("agents", "algorithm", "episodes", "success %", "LS %", "runway confl
            "crossed field low %", "went around %", "paper success %")
 
 
+CALM = "calm, true state"
+
+
+def condition(m):
+    """The operating condition of a run, from its config (#16): its wind and
+    whether the planners saw traffic through ADS-B; CALM for the default."""
+    parts = []
+    if m.get("random_wind"):
+        parts.append("random wind")
+    elif m.get("wind_kt") or m.get("gust_kt"):
+        gust = m.get("gust_kt") or 0.0
+        parts.append("wind %03.0f/%.0f%s" % (m.get("wind_from_deg") or 0.0, m.get("wind_kt") or 0.0,
+                                             " gusts %.0f" % gust if gust else ""))
+    adsb = m.get("adsb")
+    if adsb:
+        parts.append("ADS-B %.0f m, %.0f %% lost" % (adsb.get("horizontal_sigma_m", 0.0),
+                                                     100.0 * adsb.get("drop_probability", 0.0)))
+    return ", ".join(parts) or CALM
+
+
 def load(dirs):
     """metrics.json of each folder (recursing one level for sweep folders)."""
     found = []
@@ -34,7 +54,8 @@ def load(dirs):
                 found.append(m)
     if not found:
         raise FileNotFoundError("no metrics.json in %s" % ", ".join(dirs))
-    return sorted(found, key=lambda m: (m.get("humans", 0), m["agents"], m["planner"]))
+    return sorted(found, key=lambda m: (m.get("humans", 0), m["agents"], condition(m) != CALM, condition(m),
+                                        m["planner"]))
 
 
 def _pct(entry):
@@ -79,12 +100,16 @@ def table(results, reference=None):
     to the real arrivals (`m["_approach"]`, pattern_conformance.summarise;
     n/a for folders without tracks), then the real pilots' row when
     `reference` (pattern_conformance.reference_row) is given."""
-    lines = [_row(COLUMNS), _row(["---"] * len(COLUMNS))]
+    # A condition column only when the folders differ from calm air and true state.
+    conditions = any(condition(m) != CALM for m in results)
+    columns = COLUMNS[:2] + ("condition",) + COLUMNS[2:] if conditions else COLUMNS
+    lines = [_row(columns), _row(["---"] * len(columns))]
     for m in results:
         paper = PAPER.get((m["planner"], m["agents"]), {}).get("success")
         approach = m.get("_approach") or {}
         lines.append(_row(
-            ["%d" % m["agents"], m["planner"], "%d" % m["episodes"], _pct(m["success_rate"]), _pct(m["los_rate"]),
+            ["%d" % m["agents"], m["planner"]] + ([condition(m)] if conditions else [])
+            + ["%d" % m["episodes"], _pct(m["success_rate"]), _pct(m["los_rate"]),
              # Runs from before landed aircraft occupied the runway have no such outcome.
              _pct(m.get("runway_conflict_rate")), _pct(m["timeout_rate"]), _pct(m["offtrack_rate"]), _km(m.get("reference_error_km")),
              _km(m.get("reference_error_aligned_km"))]
@@ -93,7 +118,8 @@ def table(results, reference=None):
     if reference is not None:
         # Not an experiment: no outcomes, no reference path; its distance to
         # itself is 0 by definition, so it is not shown.
-        lines.append(_row(["-", "real pilots (TrajAir, %d arrival%s)" % (reference["landed"], "" if reference["landed"] == 1 else "s")] + ["-"] * 8
+        lines.append(_row(["-", "real pilots (TrajAir, %d arrival%s)" % (reference["landed"], "" if reference["landed"] == 1 else "s")]
+                          + ["-"] * (9 if conditions else 8)
                           + _approach_cells(reference, "-") + ["-"]))
     return "\n".join(lines)
 
@@ -238,7 +264,7 @@ def write(dirs, out_md, real=None):
     folders = []
     for m in results:
         entry = {k: v for k, v in m.items() if not k.startswith("_")}
-        entry.update({"dir": m["_dir"], "approach": m["_approach"]})
+        entry.update({"dir": m["_dir"], "approach": m["_approach"], "condition": condition(m)})
         folders.append(entry)
     with open(json_path(out_md), "w") as f:
         json.dump({"folders": folders, "real_dir": real, "real_pilots": reference}, f, indent=1, sort_keys=True)

@@ -108,3 +108,25 @@ def test_report_adds_the_pilots_table_for_runs_with_pilot_models(tmp_path, run):
     assert row[9] == "20 / 20" and row[10] == "1.00" and row[11] == "1.00"
     # The run without pilot models has no row there.
     assert pilots.count("| sorts |") == 1
+
+
+def test_runs_of_other_conditions_get_a_condition_column(tmp_path, run, kbtp):
+    # The same episodes as if flown in a wind and through ADS-B (#16's conditions).
+    write_folder(tmp_path / "sweep_wind" / "sorts_2", kbtp)
+    metrics = tmp_path / "sweep_wind" / "sorts_2" / "metrics.json"
+    m = json.loads(metrics.read_text())
+    m.update(wind_kt=10.0, wind_from_deg=80.0, gust_kt=5.0, adsb={"horizontal_sigma_m": 30.0,
+                                                                "drop_probability": 0.05})
+    metrics.write_text(json.dumps(m))
+    out = tmp_path / "report.md"
+    assert cli.main(["report", str(run), str(tmp_path / "sweep_wind"), "--out", str(out)]) == 0
+    text = out.read_text()
+    assert header(text)[:3] == ["agents", "algorithm", "condition"]
+    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in text.splitlines()
+            if line.startswith("| 2 ")]
+    assert [r[2] for r in rows] == ["calm, true state", "wind 080/10 gusts 5, ADS-B 30 m, 5 % lost"]
+    figures = json.loads((tmp_path / "report.json").read_text())
+    assert [f["condition"] for f in figures["folders"]] == [r[2] for r in rows]
+    # Calm runs alone keep the paper's layout.
+    assert cli.main(["report", str(run), "--out", str(out)]) == 0
+    assert "condition" not in header(out.read_text())
