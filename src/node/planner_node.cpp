@@ -443,7 +443,9 @@ class PlannerNode {
     situation_.time = t;
     // The picture's steady wind for the intent queries (a non-finite one is
     // refused: calm air instead); the cost map's slice of the runway in use.
-    const Eigen::Vector2d wind(msg.wind.x, msg.wind.y);
+    // (-0.0 is calm air too: the intent service seeds its sampling from the
+    // query's bytes, so it is made 0.0, or calm air would plan differently.)
+    const Eigen::Vector2d wind(msg.wind.x == 0.0 ? 0.0 : msg.wind.x, msg.wind.y == 0.0 ? 0.0 : msg.wind.y);
     if (wind.allFinite()) {
       situation_.wind = wind;
     } else {

@@ -56,3 +56,10 @@ def test_random_winds_are_seeded_and_follow_the_distribution(tmp_path):
     bad.write_text("random_wind: {speed_kt: [15, 5]}\n")
     with pytest.raises(ValueError, match="low <= high"):
         wind.load_random_wind(str(bad))
+
+
+def test_calm_air_is_plain_zeros_whatever_its_direction():
+    # -0.0 would change the bytes of an intent query, and with them its samples.
+    for from_deg in (0.0, 90.0, 180.0, 270.0, 123.0):
+        x, y = wind.from_compass(0.0, from_deg)
+        assert (math.copysign(1.0, x), math.copysign(1.0, y)) == (1.0, 1.0)
