@@ -7,7 +7,8 @@ requested suite ran no test.
 File names tell the suites apart: gtest-*.xml (catkin gtest), pytest.xml,
 rosunit-*.xml (the test cases a rostest test node ran) and rostest-*.xml
 (rostest's own wrapper: only its failures count, they mean the launch or a
-test node itself broke)."""
+test node itself broke; and a wrapper whose test node wrote no case counts
+as failed, since rostest itself calls that a success)."""
 
 import argparse
 import glob
@@ -62,6 +63,20 @@ def cases(path):
     return out
 
 
+def test_name(wrapper_case):
+    """The launch file's test-name of a rostest wrapper case
+    ("rostest.runner.RosTest.test<test-name>")."""
+    name = wrapper_case.split(".")[-1]
+    return name[len("test"):] if name.startswith("test") else name
+
+
+def ran_cases(folder, wrapper_case):
+    """Did the test node of a rostest wrapper case write at least one test
+    case (rosunit-<test-name>.xml)?"""
+    path = os.path.join(folder, "rosunit-%s.xml" % test_name(wrapper_case))
+    return os.path.isfile(path) and bool(cases(path))
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--suites", nargs="+", required=True)
@@ -79,6 +94,13 @@ def main():
                         if outcome == "failed":
                             totals["rostest"]["failed"] += 1
                             failures.append(("rostest", os.path.basename(path) + ": " + name, msg))
+                        elif not ran_cases(d, name):
+                            # rostest says SUCCESS when its test node never ran a case, e.g.
+                            # when a node of the launch took its name and was shut down.
+                            totals["rostest"]["failed"] += 1
+                            failures.append(("rostest", os.path.basename(path) + ": " + name,
+                                             "its test node wrote no test case (rosunit-%s.xml missing or "
+                                             "empty): it did not run" % test_name(name)))
                 continue
             if suite not in totals:
                 continue
