@@ -7,12 +7,10 @@
 // "Planner node", for topics, parameters and the fallback behaviour.
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <dynamic_reconfigure/server.h>
@@ -32,6 +30,7 @@
 #include "sorts/models.h"
 #include "sorts/planner_config_yaml.h"
 #include "sorts/reference_path.h"
+#include "sorts/traffic_tracks.h"
 
 namespace {
 
@@ -116,20 +115,20 @@ bool finite_state(const sorts::AircraftState& a) {
          std::isfinite(a.heading) && std::isfinite(a.airspeed) && std::isfinite(a.vertical_rate);
 }
 
-Eigen::Vector3d ground_velocity(const sorts::AircraftState& a) {
-  const Eigen::Vector3d v(a.velocity.x, a.velocity.y, a.velocity.z);
-  return v.allFinite() ? v : Eigen::Vector3d::Zero();
-}
-
-// Where an aircraft is at picture time t: a state stamped earlier (an ADS-B
-// report's latency) is carried forward along its ground velocity. The
-// simulator's own states carry the picture's stamp: unchanged.
-Eigen::Vector3d position_at(const sorts::AircraftState& a, double t) {
-  const Eigen::Vector3d p(a.position.x, a.position.y, a.position.z);
-  const double stamp = a.header.stamp.toSec();
-  const double age = t - stamp;
-  if (stamp <= 0.0 || !(age > 0.0) || age > 5.0) return p;  // unstamped, current, or implausibly old
-  return p + age * ground_velocity(a);
+// The core's view of one aircraft of a picture (its state's own stamp: an
+// ADS-B report may describe an earlier instant than its picture).
+sorts::ObservedAircraft observed(const sorts::AircraftState& a) {
+  sorts::ObservedAircraft o;
+  o.id = a.id;
+  o.position = {a.position.x, a.position.y, a.position.z};
+  o.velocity = {a.velocity.x, a.velocity.y, a.velocity.z};
+  if (!o.velocity.allFinite()) o.velocity.setZero();
+  o.stamp = a.header.stamp.toSec();
+  o.heading = a.heading;
+  o.airspeed = a.airspeed;
+  o.vertical_rate = a.vertical_rate;
+  o.on_runway = a.on_runway;
+  return o;
 }
 
 class PlannerNode {
@@ -191,12 +190,12 @@ class PlannerNode {
       ROS_WARN("sorts_planner %d: ~wind is no longer read: the wind comes with each traffic picture "
                "(Traffic.wind, the flight simulator's steady wind)", aircraft_id_);
     }
-    track_timeout_s_ = pnh_.param("track_timeout_s", 5.0);
     // Seen through ADS-B (planner.launch adsb:=true), another aircraft may be
     // missing from pictures for seconds: it is predicted on through a gap of
     // up to ~coast_s along its last ground velocity (0: an aircraft missing
     // from a picture is gone, as with the simulator's true traffic).
-    coast_s_ = std::max(0.0, pnh_.param("coast_s", 0.0));
+    track_config_.timeout_s = pnh_.param("track_timeout_s", 5.0);
+    track_config_.coast_s = std::max(0.0, pnh_.param("coast_s", 0.0));
     traffic_topic_ = pnh_.param<std::string>("traffic_topic", "/traffic");
     tree_markers_ = pnh_.param("tree_markers", false);
     max_marker_edges_ = pnh_.param("max_marker_edges", 3000);
@@ -210,8 +209,9 @@ class PlannerNode {
     intent_ = std::make_unique<sorts::ServiceIntentModel>(ic, library_->size());
     // The intent model's t_obs, and at least 30 s: the planner replays the
     // ego's approach from it (a 1/4 mile final takes 13 s at 60 kt).
-    history_keep_ = std::max(std::max(ic.history_length, 2) + 2, 30);
-    history_dt_ = ic.history_dt;
+    track_config_.history_keep = std::max(std::max(ic.history_length, 2) + 2, 30);
+    track_config_.history_dt = ic.history_dt;
+    tracks_ = sorts::TrafficTracks(track_config_);
 
     // Publishers first: the lockstep simulator waits for our answers from
     // the first decision picture on, so they must be connected before we
@@ -245,55 +245,6 @@ class PlannerNode {
   }
 
  private:
-  struct Track {
-    std::deque<Eigen::Vector3d> samples;  // history_dt apart, oldest first
-    Eigen::Vector3d latest = Eigen::Vector3d::Zero();
-    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // last ground velocity [m/s]
-    double heading = 0.0, airspeed = 0.0, vertical_rate = 0.0;  // as last seen
-    bool on_runway = false;
-    double last_time = -1.0;         // last picture with the aircraft
-    double last_sample_time = -1.0;  // time of samples.back()
-    double on_runway_since = std::numeric_limits<double>::quiet_NaN();  // first picture on the runway
-  };
-
-  // Aircraft seen lately but not in this picture (an ADS-B gap): predicted
-  // on along their last ground velocity, their history continued the same
-  // way at 1 Hz, for up to coast_s; in id order, so a decision does not
-  // depend on the tracks' hash order. Landed ones are not: they turn off.
-  void coast_missing(double t, const sorts::Traffic& msg) {
-    coasted_.clear();
-    if (coast_s_ <= 0.0) return;
-    std::vector<int> ids;
-    for (const auto& [id, tr] : tracks_) {
-      if (id == aircraft_id_ || tr.on_runway || tr.samples.empty() || !(t - tr.last_time > 1e-6) ||
-          t - tr.last_time > coast_s_) {
-        continue;
-      }
-      bool present = false;
-      for (const sorts::AircraftState& a : msg.aircraft) present = present || a.id == id;
-      if (!present) ids.push_back(id);
-    }
-    std::sort(ids.begin(), ids.end());
-    for (int id : ids) {
-      const Track& tr = tracks_.at(id);
-      sorts::AgentInput in;
-      in.id = id;
-      in.pose.position = tr.latest + (t - tr.last_time) * tr.velocity;
-      in.pose.heading = tr.heading;
-      in.airspeed = tr.airspeed;
-      in.vertical_rate = tr.vertical_rate;
-      in.goal_runway = traffic_runway_;
-      in.history.assign(tr.samples.begin(), tr.samples.end());
-      for (double s = tr.last_sample_time + history_dt_; s < t - 0.5 * history_dt_; s += history_dt_) {
-        in.history.push_back(tr.latest + (s - tr.last_time) * tr.velocity);
-      }
-      in.history.push_back(in.pose.position);
-      while (static_cast<int>(in.history.size()) > history_keep_) in.history.erase(in.history.begin());
-      situation_.agents.push_back(std::move(in));
-      coasted_.push_back(id);
-    }
-  }
-
   void resolve_goal() {
     goal_runway_ = airport_.runway_index(runway_name_);
     const int entry = airport_.entry_index(entry_name_);
@@ -353,52 +304,11 @@ class PlannerNode {
     // (stamps strictly increase within an episode).
     if (last_picture_time_ >= 0.0 && t <= last_picture_time_) start_episode();
     last_picture_time_ = t;
-    const double forget_s = std::max(track_timeout_s_, coast_s_);
+    observed_.clear();
     for (const sorts::AircraftState& a : msg->aircraft) {
-      if (!finite_state(a)) continue;
-      Track& tr = tracks_[a.id];
-      // Time went backwards (simulator reset) or a long gap: start over.
-      if (tr.last_time >= 0.0 && (t < tr.last_time || t - tr.last_time > forget_s)) {
-        tr.samples.clear();
-        tr.last_sample_time = -1.0;
-      }
-      tr.latest = position_at(a, t);
-      // Back after a gap (ADS-B): the missed samples lie on the straight line
-      // from the last one to here, so the history never jumps.
-      if (coast_s_ > 0.0 && !tr.samples.empty() && tr.last_sample_time >= 0.0) {
-        const Eigen::Vector3d from = tr.samples.back();
-        const double gap = t - tr.last_sample_time;
-        for (double s = tr.last_sample_time + history_dt_; s < t - 0.5 * history_dt_; s += history_dt_) {
-          tr.samples.push_back(from + (s - tr.last_sample_time) / gap * (tr.latest - from));
-          tr.last_sample_time = s;
-        }
-        while (static_cast<int>(tr.samples.size()) > history_keep_) tr.samples.pop_front();
-      }
-      // Samples history_dt apart (the intent model's 1 Hz), whatever the
-      // picture rate; pictures in between only update `latest`.
-      if (tr.last_sample_time < 0.0 || t - tr.last_sample_time >= history_dt_ - 1e-3) {
-        tr.samples.push_back(tr.latest);
-        tr.last_sample_time = t;
-        while (static_cast<int>(tr.samples.size()) > history_keep_) tr.samples.pop_front();
-      }
-      tr.last_time = t;
-      tr.velocity = ground_velocity(a);
-      tr.heading = a.heading;
-      tr.airspeed = a.airspeed;
-      tr.vertical_rate = a.vertical_rate;
-      tr.on_runway = a.on_runway;
-      if (!a.on_runway) {
-        tr.on_runway_since = std::numeric_limits<double>::quiet_NaN();
-      } else if (std::isnan(tr.on_runway_since)) {
-        tr.on_runway_since = t;
-      }
+      if (finite_state(a)) observed_.push_back(observed(a));
     }
-    // Forget aircraft not seen for a while (removed, landed).
-    for (auto it = tracks_.begin(); it != tracks_.end();) {
-      it = (t - it->second.last_time > forget_s || t < it->second.last_time - forget_s)
-               ? tracks_.erase(it)
-               : std::next(it);
-    }
+    tracks_.observe(t, observed_);
     if (msg->decision) decide(*msg);
   }
 
@@ -477,26 +387,28 @@ class PlannerNode {
       }
       sorts::AgentInput in;
       in.id = a.id;
-      in.pose.position = position_at(a, t);
+      in.pose.position = tracks_.position_at(observed(a), t);
       in.pose.heading = a.heading;
       in.airspeed = a.airspeed;
       in.vertical_rate = a.vertical_rate;
       in.is_ego = ego;
       in.goal_runway = ego ? goal_runway_ : traffic_runway_;
-      const auto tr = tracks_.find(a.id);
-      if (a.on_runway) in.landed_at = tr != tracks_.end() && !std::isnan(tr->second.on_runway_since)
-                                          ? tr->second.on_runway_since : t;
-      if (tr != tracks_.end()) {
-        in.history.assign(tr->second.samples.begin(), tr->second.samples.end());
-        // The last sample must be "now" (Situation contract): a decision
-        // between two samples ends the track with the current position.
-        if (tr->second.last_sample_time != t) in.history.push_back(in.pose.position);
+      if (a.on_runway) {
+        const double since = tracks_.on_runway_since(a.id);
+        in.landed_at = std::isnan(since) ? t : since;
       }
-      if (in.history.empty()) in.history.push_back(in.pose.position);
+      in.history = tracks_.history(a.id, t, in.pose.position);
       have_ego = have_ego || ego;
       situation_.agents.push_back(std::move(in));
     }
-    coast_missing(t, msg);
+    // Aircraft missing from this picture but seen lately (an ADS-B gap): predicted on.
+    std::vector<int> present;
+    for (const sorts::AircraftState& a : msg.aircraft) present.push_back(a.id);
+    coasted_.clear();
+    for (sorts::AgentInput& in : tracks_.coast(t, present, aircraft_id_, traffic_runway_)) {
+      coasted_.push_back(in.id);
+      situation_.agents.push_back(std::move(in));
+    }
     if (!have_ego) {
       // Normal between episodes: say it once per absence, not per picture.
       if (!ego_absent_) ROS_INFO("sorts_planner %d: aircraft %d is not in the traffic picture; waiting for it",
@@ -620,17 +532,15 @@ class PlannerNode {
   int goal_runway_ = -1, traffic_runway_ = -1;
   bool ego_absent_ = false;
   bool ego_landed_ = false;
-  double track_timeout_s_ = 5.0;
-  double coast_s_ = 0.0;
+  sorts::TrackConfig track_config_;
+  sorts::TrafficTracks tracks_;
+  std::vector<sorts::ObservedAircraft> observed_;  // the last picture's, reused
   std::string traffic_topic_ = "/traffic";
   std::vector<int32_t> coasted_;  // ids predicted through a gap at the last decision
   double last_picture_time_ = -1.0;
   bool goal_unread_ = true;  // the next decision reads ~runway / ~entry from the master
-  int history_keep_ = 13;
-  double history_dt_ = 1.0;
   bool tree_markers_ = false;
   int max_marker_edges_ = 3000;
-  std::unordered_map<int, Track> tracks_;
   sorts::Situation situation_;
   ros::Publisher command_pub_, decision_pub_, markers_pub_;
   ros::Subscriber traffic_sub_;
