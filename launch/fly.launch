@@ -74,7 +74,7 @@
   <!-- The reactive pilot model flies aircraft 1 (only: aircraft 0 is yours). -->
   <node if="$(eval second_pilot == 'pilot_model')" pkg="sorts" type="pilot_model" name="pilot_model" output="screen">
     <rosparam param="aircraft_ids">[1]</rosparam>
-    <param name="runway" value="$(arg runway)"/>
+    <param name="runway" type="str" value="$(arg runway)"/>
     <param name="profile" value="$(arg pilot_profile)"/>
   </node>
 

@@ -48,7 +48,7 @@
   <!-- Flies every human aircraft: the random ones of humans:=K and those of a scenario YAML. -->
   <node pkg="sorts" type="pilot_model" name="pilot_model" output="screen" required="true">
     <param name="profile" value="$(arg human_profile)"/>
-    <param name="runway" value="$(arg runway)"/>
+    <param name="runway" type="str" value="$(arg runway)"/>
   </node>
 
   <!-- What the planners see with adsb:=true: one picture per autonomous aircraft, itself exact, the others as
@@ -164,7 +164,7 @@
     <param name="out" value="$(arg out)"/>
     <param name="separation_m" value="$(arg separation)"/>
     <param name="scenario" value="$(arg scenario)"/>
-    <param name="runway" value="$(arg runway)"/>
+    <param name="runway" type="str" value="$(arg runway)"/>
     <param name="wind_kt" value="$(arg wind_kt)"/>
     <param name="wind_from_deg" value="$(arg wind_from_deg)"/>
     <param name="gust_kt" value="$(arg gust_kt)"/>

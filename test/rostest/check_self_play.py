@@ -10,7 +10,8 @@ occupancy time after the one before, with no runway conflict) or "decided"
 (0: not checked); ~humans: pilot-model aircraft per episode (ids after the
 autonomous ones; with "landed" or "sequenced" they must land too, keep
 separation and have their disturbance against flying alone in humans.csv,
-and "sequenced" orders all landings); ~timeout: wall seconds to wait."""
+and "sequenced" orders all landings); ~runway: the runway every aircraft's
+row must name (the runway in use); ~timeout: wall seconds to wait."""
 import csv
 import json
 import math
@@ -30,6 +31,7 @@ class SelfPlay(unittest.TestCase):
         expect = rospy.get_param("~expect", "decided")
         min_closest = float(rospy.get_param("~min_closest_m", 0.0))
         agents = int(rospy.get_param("~agents"))
+        runway = str(rospy.get_param("~runway", ""))   # every aircraft lands on this runway ("" : not checked)
         humans = int(rospy.get_param("~humans", 0))
         deadline = time.monotonic() + float(rospy.get_param("~timeout", 600.0))
         metrics_path = os.path.join(out, "metrics.json")
@@ -46,6 +48,8 @@ class SelfPlay(unittest.TestCase):
         self.assertEqual(sorted({r["aircraft"] for r in rows}), [str(i) for i in range(agents)])
         for r in rows:
             self.assertIn(r["outcome"], ("success", "loss_of_separation", "runway_conflict", "timeout", "off_track"))
+            if runway:
+                self.assertEqual(r["runway"], runway, r)
             if expect in ("landed", "sequenced"):
                 self.assertEqual(r["outcome"], "success", r)
                 self.assertTrue(r["closest_approach_m"] == "" or float(r["closest_approach_m"]) >= 500.0, r)
