@@ -194,9 +194,9 @@ class PlannerNode {
     // missing from pictures for seconds: it is predicted on through a gap of
     // up to ~coast_s along its last ground velocity (0: an aircraft missing
     // from a picture is gone, as with the simulator's true traffic).
-    track_config_.timeout_s = pnh_.param("track_timeout_s", 5.0);
-    track_config_.coast_s = std::max(0.0, pnh_.param("coast_s", 0.0));
-    traffic_topic_ = pnh_.param<std::string>("traffic_topic", "/traffic");
+    sorts::TrackConfig tracks;
+    tracks.timeout_s = pnh_.param("track_timeout_s", 5.0);
+    tracks.coast_s = std::max(0.0, pnh_.param("coast_s", 0.0));
     tree_markers_ = pnh_.param("tree_markers", false);
     max_marker_edges_ = pnh_.param("max_marker_edges", 3000);
 
@@ -209,9 +209,9 @@ class PlannerNode {
     intent_ = std::make_unique<sorts::ServiceIntentModel>(ic, library_->size());
     // The intent model's t_obs, and at least 30 s: the planner replays the
     // ego's approach from it (a 1/4 mile final takes 13 s at 60 kt).
-    track_config_.history_keep = std::max(std::max(ic.history_length, 2) + 2, 30);
-    track_config_.history_dt = ic.history_dt;
-    tracks_ = sorts::TrafficTracks(track_config_);
+    tracks.history_keep = std::max(std::max(ic.history_length, 2) + 2, 30);
+    tracks.history_dt = ic.history_dt;
+    tracks_ = sorts::TrafficTracks(tracks);
 
     // Publishers first: the lockstep simulator waits for our answers from
     // the first decision picture on, so they must be connected before we
@@ -236,7 +236,7 @@ class PlannerNode {
                aircraft_id_, ic.service.c_str(), wait_s);
     }
     // Room for every picture between two decisions (10 at the defaults) while one is planned.
-    traffic_sub_ = nh_.subscribe(traffic_topic_, 200, &PlannerNode::on_traffic, this,
+    traffic_sub_ = nh_.subscribe(pnh_.param<std::string>("traffic_topic", "/traffic"), 200, &PlannerNode::on_traffic, this,
                                  ros::TransportHints().tcpNoDelay());
     ROS_INFO("sorts_planner: aircraft %d, %s planner, runway %s entry %s, budget %d iterations / %.0f ms, "
              "intent service %s (deadline %.0f ms)",
@@ -353,9 +353,7 @@ class PlannerNode {
     situation_.time = t;
     // The picture's steady wind for the intent queries (a non-finite one is
     // refused: calm air instead); the cost map's slice of the runway in use.
-    // (-0.0 is calm air too: the intent service seeds its sampling from the
-    // query's bytes, so it is made 0.0, or calm air would plan differently.)
-    const Eigen::Vector2d wind(msg.wind.x == 0.0 ? 0.0 : msg.wind.x, msg.wind.y == 0.0 ? 0.0 : msg.wind.y);
+    const Eigen::Vector2d wind(msg.wind.x, msg.wind.y);
     if (wind.allFinite()) {
       situation_.wind = wind;
     } else {
@@ -532,10 +530,8 @@ class PlannerNode {
   int goal_runway_ = -1, traffic_runway_ = -1;
   bool ego_absent_ = false;
   bool ego_landed_ = false;
-  sorts::TrackConfig track_config_;
   sorts::TrafficTracks tracks_;
   std::vector<sorts::ObservedAircraft> observed_;  // the last picture's, reused
-  std::string traffic_topic_ = "/traffic";
   std::vector<int32_t> coasted_;  // ids predicted through a gap at the last decision
   double last_picture_time_ = -1.0;
   bool goal_unread_ = true;  // the next decision reads ~runway / ~entry from the master

@@ -82,8 +82,7 @@ class EpisodeManager:
                   "decision_period_s": float(p("/flight_sim/decision_period", 10.0)),
                   # Which constants file the planners read ("" for the package's own).
                   "planner_config": self.planner_config_name(str(p("~planner_config", ""))),
-                  "wind_kt": float(p("~wind_kt", 0.0)), "wind_from_deg": float(p("~wind_from_deg", 0.0)),
-                  "gust_kt": float(p("~gust_kt", 0.0)),
+                  "wind_kt": self.wind_kt, "wind_from_deg": self.wind_from_deg, "gust_kt": self.gust_kt,
                   "random_wind": self.random_wind.as_dict() if self.random_wind else False,
                   "adsb": self.adsb.as_dict() if self.adsb else False}
         self.store = results.ResultStore(self.out, config)
@@ -96,9 +95,10 @@ class EpisodeManager:
         """The wind of the run's episodes from ~wind_kt, ~wind_from_deg,
         ~gust_kt (one wind for every random scenario) or ~random_wind (each
         draws its own, config/random_wind.yaml or ~random_wind_file): (steady
-        wind (x, y, 0) [m/s], gust_std [m/s], RandomWind or None). A scenario
-        file brings its own wind: a wind argument with one is an error, not
-        silently ignored."""
+        wind (x, y, 0) [m/s], gust_std [m/s], RandomWind or None), and the
+        arguments as given in self.wind_kt, wind_from_deg, gust_kt (config.json).
+        A scenario file brings its own wind: a wind argument with one is an
+        error, not silently ignored."""
         try:
             speed, from_deg, gust = (float(p(k, 0.0)) for k in ("~wind_kt", "~wind_from_deg", "~gust_kt"))
         except (TypeError, ValueError):
@@ -114,6 +114,7 @@ class EpisodeManager:
         if self.scenario_file and (speed or gust or random_wind):
             raise ValueError("scenario %s brings its own wind (its 'wind' and 'gust_kt'); wind_kt, gust_kt and "
                              "random_wind are for random scenarios" % self.scenario_file)
+        self.wind_kt, self.wind_from_deg, self.gust_kt = speed, from_deg, gust
         return (xy[0], xy[1], 0.0), gust * wind.KT, random_wind
 
     @staticmethod

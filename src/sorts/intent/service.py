@@ -77,11 +77,14 @@ def _row_seeds(seed, pos, g, wind, ego_index):
     """node_seed of every node of a uniform request, from its arrays
     (positions (B, A, T, 3), goals (B, A), wind (B, 2), movers (B,)): a
     blake2b of the seed, the float32 tracks, the int64 mover and shape, the
-    int8 goals and the float32 wind."""
+    int8 goals and the float32 wind. + 0 makes -0.0 the 0.0 it equals: the
+    same query must give the same draws whichever zero a publisher wrote
+    (calm air came as (0.0, -0.0) from a compass conversion once, and planned
+    differently)."""
     n, a, t = pos.shape[:3]
-    pos32 = pos.reshape(n, -1).astype(np.float32)
+    pos32 = pos.reshape(n, -1).astype(np.float32) + np.float32(0.0)
     g8 = g.astype(np.int8)
-    w32 = wind.astype(np.float32)
+    w32 = wind.astype(np.float32) + np.float32(0.0)
     base = hashlib.blake2b(digest_size=8)
     base.update(int(seed).to_bytes(8, "little", signed=True))
     seeds = []

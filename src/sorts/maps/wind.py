@@ -29,8 +29,7 @@ def from_compass(speed_kt, from_deg):
                          % (MAX_WIND_KT, speed_kt, from_deg))
     towards = math.radians(90.0 - (from_deg + 180.0))  # map angle, CCW from +x (east)
     v = speed_kt * KT
-    # + 0.0 turns -0.0 into 0.0: calm air must be the same bytes whatever its
-    # direction (the intent service seeds its sampling from the query's bytes).
+    # + 0.0 turns -0.0 into 0.0: calm air is plain zeros whatever its direction.
     return (v * math.cos(towards) + 0.0, v * math.sin(towards) + 0.0)
 
 

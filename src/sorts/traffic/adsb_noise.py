@@ -154,20 +154,17 @@ class _Transmitter:
         self.last_report = t
         a = np.exp(-dt / c.correlation_s)
         self.error = a * self.error + self.rng.normal(0.0, c.horizontal_sigma_m * np.sqrt(1.0 - a * a), size=2)
-        jitter = self.rng.normal(0.0, c.altitude_jitter_m)
-        v_err = self.rng.normal(0.0, c.velocity_sigma_mps, size=2)
+        v = np.asarray(velocity, dtype=float)
+        seen = np.asarray(position, dtype=float) - c.latency_s * v   # where it was when it sent the report
+        seen[:2] += self.error
+        seen[2:] = quantise_altitude(seen[2:], self.rng, c.altitude_jitter_m)
+        vel = v.copy()
+        vel[:2] += self.rng.normal(0.0, c.velocity_sigma_mps, size=2)
         dropped = self.rng.random() < c.drop_probability
         if self.rng.random() < 1.0 - np.exp(-c.gap_rate_per_s * dt):
             self.gap_until = max(self.gap_until, t + self.rng.uniform(*c.gap_length_s))
         if dropped or t < self.gap_until:
             return None
-        p = np.asarray(position, dtype=float)
-        v = np.asarray(velocity, dtype=float)
-        seen = p - c.latency_s * v          # where it was when it sent the report
-        seen[:2] += self.error
-        seen[2] = np.round((seen[2] + jitter) / ALTITUDE_STEP) * ALTITUDE_STEP
-        vel = v.copy()
-        vel[:2] += v_err
         return Report(t - c.latency_s, seen, vel)
 
 

@@ -114,11 +114,12 @@ def sample_wind(rng, max_speed):
 
 
 def headwind_runway(airport, wind):
-    """Index of the runway landing into the wind: its landing direction points
-    against where the air moves (wind_x < 0, air moving west: land 08 heading
-    east)."""
-    along = [float(np.dot(rwy.direction(), wind)) for rwy in airport.runways]
-    return int(np.argmin(along))
+    """Index of the runway landing into the wind (the most headwind,
+    ``Runway.headwind``; wind_x < 0, air moving west: land 08 heading east).
+    No calm-wind rule, unlike self-play's ``Airport.runway_in_use``: the
+    generator's pilots land into any wind, however light, as the committed
+    artefacts were generated."""
+    return max(range(len(airport.runways)), key=lambda i: airport.runways[i].headwind(float(wind[0]), float(wind[1])))
 
 
 def choose_split(rng, fractions):

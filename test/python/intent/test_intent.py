@@ -220,6 +220,10 @@ def test_a_node_gets_the_same_p_theta_whatever_its_batch_neighbours(learned_serv
     # A different node is a different draw: the seed is the content, not a constant.
     assert service.node_seed(0, node) != service.node_seed(0, others[0])
     assert service.node_seed(0, node) != service.node_seed(1, node)
+    # -0.0 is 0.0: the same query whichever zero its publisher wrote.
+    zero = make_node([final, downwind], ego=1, node_goals=[0, 0], wind=[0.0, 0.0])
+    signed = make_node([final, downwind], ego=1, node_goals=[0, 0], wind=[-0.0, -0.0])
+    assert service.node_seed(0, zero) == service.node_seed(0, signed)
 
 
 @pytest.mark.parametrize("agents, steps", [(1, 11), (2, 11), (4, 12), (5, 3)])
