@@ -75,6 +75,7 @@ add_library(sorts_core STATIC
   src/core/primitive_library.cpp
   src/core/airport.cpp
   src/core/landing.cpp
+  src/core/departure.cpp
   src/core/config_yaml.cpp
   src/core/yaml_document.cpp
   src/core/reference_path.cpp
@@ -166,7 +167,8 @@ target_compile_definitions(planner_bench PRIVATE SORTS_SOURCE_DIR="${PROJECT_SOU
 # ---- sorts._core (src/python/): the core seen from Python -------------------------
 # Built into the devel space's Python package (for tests from the build tree)
 # and installed next to the rest of the `sorts` Python package.
-pybind11_add_module(_core src/python/bindings.cpp src/python/bindings_maps.cpp src/python/bindings_landing.cpp)
+pybind11_add_module(_core src/python/bindings.cpp src/python/bindings_maps.cpp src/python/bindings_landing.cpp
+  src/python/bindings_departure.cpp)
 target_link_libraries(_core PRIVATE sorts_core)
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
@@ -207,7 +209,7 @@ if(CATKIN_ENABLE_TESTING)
   # One gtest binary per file; every test may use the stand-in evaluators.
   foreach(t test_primitive_library test_airport test_reference_path test_cost_map test_models
             test_search_tree test_separation test_tcpa test_mcts_planner test_baseline_planner
-            test_planner_config test_landing test_traffic_tracks)
+            test_planner_config test_landing test_traffic_tracks test_departure)
     catkin_add_gtest(${t} test/gtest/${t}.cpp)
     target_link_libraries(${t} sorts_standins sorts_core gtest_main)
     target_compile_definitions(${t} PRIVATE ${SORTS_TEST_DEFS})
@@ -239,4 +241,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/planner_failure.test)
   add_rostest(test/rostest/adsb_layer.test)
   add_rostest(test/rostest/self_play_wind.test)
+  add_rostest(test/rostest/departures.test)
 endif()

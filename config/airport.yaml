@@ -75,6 +75,18 @@ airport:
                                     # 5 knots or more or the 'calm wind' runway when less than 5 knots";
                                     # AC 90-66C: at a non-towered airport the runway most nearly aligned
                                     # with the wind). Self-play's runway:= names the calm-wind runway.
+  # When a departure has left (include/sorts/departure.h): the planner's
+  # terminal test and the judge's success. A departing aircraft has left when
+  # its track crosses the exit ring outward, inside its exit direction's
+  # sector and high enough; crossing it elsewhere or too low is a failure.
+  departure:
+    exit_radius_m: 10000.0          # the exit ring: the 10 km spawn ring where arrivals appear
+                                    # (centred on reference_point_m), inside the boundary
+    sector_half_width_deg: 30.0     # around the exit direction's bearing: the 8 compass sectors are
+                                    # 45 deg wide (22.5 deg each side), plus slack for the climb-out
+                                    # turn and ADS-B noise
+    min_height_agl_m: 304.8         # pattern altitude (1000 ft AGL): AC 90-66C, climb to pattern
+                                    # altitude before leaving the pattern
   runways:
     - name: "08"
       threshold_m: [0.0, 0.0]

@@ -10,6 +10,8 @@
   <arg name="runway" default="08" doc="goal runway (config/airport.yaml name)"/>
   <arg name="entry" default="W" doc="entry direction name: picks the arrival reference path"/>
   <arg name="traffic_runway" default="" doc="runway the other aircraft are assumed to land on ('' = ours)"/>
+  <arg name="task" default="arrival" doc="arrival (land on runway via entry) or departure (take off from runway, leave towards exit)"/>
+  <arg name="exit" default="" doc="a departure's exit direction name (N, NE, ... NW): picks the departure reference path"/>
   <arg name="budget" default="1000" doc="simulations per decision (~config/planner/max_iterations; 0: wall time only)"/>
   <arg name="budget_ms" default="0.0" doc="anytime wall-time limit per search [ms] (0: none)"/>
   <arg name="separation" default="500.0" doc="loss of separation below this horizontal distance [m]"/>
@@ -45,6 +47,8 @@
       <param name="runway" type="str" value="$(arg runway)"/>
       <param name="entry" type="str" value="$(arg entry)"/>
       <param name="traffic_runway" type="str" value="$(arg traffic_runway)"/>
+      <param name="task" type="str" value="$(arg task)"/>
+      <param name="exit" type="str" value="$(arg exit)"/>
       <param name="intent/service" value="$(arg intent_service)"/>
       <param name="intent/deadline_ms" value="$(arg intent_deadline_ms)"/>
       <param name="intent/wait_s" value="$(arg intent_wait_s)"/>

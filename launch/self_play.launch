@@ -25,6 +25,7 @@
   <arg name="random_wind" default="false" doc="each random scenario draws its own wind (config/random_wind.yaml; not with wind_kt / gust_kt)"/>
   <arg name="adsb" default="false" doc="planners see the other aircraft through the ADS-B layer (config/adsb.yaml); the judge sees true state"/>
   <arg name="adsb_config" default="$(find sorts)/config/adsb.yaml" doc="the ADS-B layer's noise, latency and losses"/>
+  <arg name="departures" default="0.0" doc="share of the autonomous aircraft of random scenarios that depart (round(departures * agents), the highest ids): from the runway in use towards a random exit, ready to roll 60-420 s in"/>
   <arg name="compass" default="false" doc="random scenarios spawn at the 8 compass directions only"/>
   <arg name="max_episode_s" default="1200.0" doc="timeout per episode [sim s]"/>
   <arg name="decision_deadline" default="10.0" doc="wall seconds the simulator waits for each planner"/>
@@ -169,6 +170,7 @@
     <param name="wind_from_deg" value="$(arg wind_from_deg)"/>
     <param name="gust_kt" value="$(arg gust_kt)"/>
     <param name="random_wind" value="$(arg random_wind)"/>
+    <param name="departures" type="double" value="$(arg departures)"/>
     <param name="adsb" value="$(arg adsb)"/>
     <param name="adsb_config" value="$(arg adsb_config)"/>
     <param name="compass" value="$(arg compass)"/>

@@ -1,5 +1,6 @@
 // The airport model: runways, traffic pattern, landing goal regions, the
-// spawn ring and the off-track boundary, in the airport frame `map`.
+// spawn ring, the departures' exit ring and the off-track boundary, in the
+// airport frame `map`.
 #pragma once
 
 #include <string>
@@ -7,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "sorts/departure.h"
 #include "sorts/landing.h"
 
 namespace sorts {
@@ -82,6 +84,7 @@ struct Airport {
   GoalRegion goal;        // where reference paths end (their labelling)
   LandingCriteria landing;  // when an aircraft has landed (planner and judge)
   RunwayUse runway_use;     // how long a landed aircraft occupies its runway
+  DepartureCriteria departure;  // when a departure has left (planner and judge)
   std::vector<Runway> runways;
   std::vector<EntryDirection> entry_directions;
 

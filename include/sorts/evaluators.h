@@ -9,25 +9,30 @@
 //                  tree nodes per call                (intent network)
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "sorts/pose.h"
 #include "sorts/primitive_library.h"
+#include "sorts/reference_path.h"  // PathKind (reference_path.h does not include this header: no cycle)
 
 namespace sorts {
 
 // Probabilities over the primitive library, one row per query, row-major.
 using PrimitiveRows = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-// Which agent a question is about: its index in the Situation, its id, and
-// its goal runway (index into Airport::runways). A reference-path set keys
-// its paths on these; the planner does not interpret them.
+// Which agent a question is about: its index in the Situation, its id, its
+// goal runway (index into Airport::runways; a departure's: the runway it took
+// off from) and what it is doing (kArrival: landing, kDeparture: leaving; the
+// planner fills it from AgentInput::task). A reference-path set keys its
+// paths on these; the planner does not interpret them.
 struct AgentKey {
   int index = 0;
   int id = 0;
   int goal_runway = 0;
+  PathKind kind = PathKind::kArrival;
 };
 
 // v(s): how good one agent's state is, higher is better. The planner's
@@ -52,6 +57,14 @@ class ReferenceModel {
   virtual void distribution(const AgentKey& agent, const Pose& start,
                             const SuccessorTrajectories& successors,
                             Eigen::Ref<Eigen::ArrayXd> out) const = 0;
+  // How far along its reference path the agent is at `position`, in [0, 1]
+  // (0: at its start, 1: at its end), NaN when the model cannot tell. The
+  // planner values a flying departure by it.
+  virtual double progress(const AgentKey& agent, const Eigen::Vector3d& position) const {
+    (void)agent;
+    (void)position;
+    return std::numeric_limits<double>::quiet_NaN();
+  }
 };
 
 // A batch of intent queries: per tree node, the recent track of every agent
@@ -66,7 +79,8 @@ struct IntentBatch {
   double dt = 1.0;
   std::vector<double> positions;  // size() * num_agents * history_length * 3
   std::vector<int> mover;         // per node: index of the agent to move
-  std::vector<int> goals;         // per agent: goal code (runway index for landing)
+  std::vector<int> goals;         // per agent: goal code (intent_goal_code: runway index for landing,
+                                  // 2 + compass exit for departing, -1 unknown)
   Eigen::Vector2d wind = Eigen::Vector2d::Zero();  // air-mass velocity [m/s]
 
   int size() const { return static_cast<int>(mover.size()); }

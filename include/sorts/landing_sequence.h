@@ -9,7 +9,8 @@
 // How far an aircraft is from touchdown: along its runway's pattern circuit
 // (sorts/pattern_circuit.h) from its closest point to the threshold, plus
 // how far it is from the circuit. Aircraft on the runway have landed and are
-// not in the sequence.
+// not in the sequence; nor are departures (AgentInput::departing), which are
+// neither ahead of nor behind anyone.
 #pragma once
 
 #include <vector>
@@ -21,9 +22,9 @@
 namespace sorts {
 
 struct LandingSequence {
-  std::vector<double> to_go;        // per situation agent: [m] to touchdown; NaN on the runway
+  std::vector<double> to_go;        // per situation agent: [m] to touchdown; NaN on the runway or departing
   std::vector<double> expected_at;  // [s] sim time it would land flying on at its airspeed (horizontal share:
-                                    // its ground speed in calm air); NaN on the runway
+                                    // its ground speed in calm air); NaN on the runway or departing
   std::vector<int> strip;           // its goal runway's strip: the lowest runway index sharing it
   std::vector<int> ids;
   // Does agent i land before agent j (both in the sequence, same strip)?

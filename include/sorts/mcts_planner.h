@@ -21,6 +21,21 @@
 // runway is occupied (a runway conflict: collision_value), loss of separation
 // (a node whose every successor is pruned: collision_value for all), the ego
 // leaving the boundary (boundary_value).
+//
+// Departures (AgentInput::task): an aircraft that has taken off and leaves
+// towards its exit direction. It has no approach, landing or runway test:
+// it reaches its goal (goal_value) at the sample where its move crosses the
+// exit ring outward inside its exit sector and high enough (sorts/
+// departure.h, the judge's definition); a crossing elsewhere or too low ends
+// it as leaving the boundary does (boundary_value); other traffic's unknown
+// exit (-1) accepts any sector. While it flies, a departure is worth its
+// progress along its departure path (ReferenceModel::progress: share of the
+// path flown, discounted by its distance from it), or without one half its
+// share of the way out to the exit ring; never the cost map, which is
+// landing traffic's. p_r guides it along its departure path (AgentKey::kind).
+// Departures are not in the landing sequence and, once gone, occupy no
+// runway; on their take-off roll (on_runway in the picture) they are runway
+// traffic like a landed aircraft.
 // The runway is occupied by aircraft on it in the picture (AgentInput::
 // landed_at) and by tree agents that landed earlier on the same path, each
 // for Airport::runway_use.occupancy; and it is kept for the aircraft ahead in
@@ -28,7 +43,7 @@
 // the pattern circuit) until they are expected to have landed and cleared
 // it, so two aircraft never both count on the other to give way. Aircraft on the runway are never tree
 // agents: they roll on at constant velocity until they turn off.
-// Other tree agents that land or leave stop moving and stop constraining.
+// Other tree agents that land, depart or leave stop moving and stop constraining.
 //
 // The decision is the root action with the most visits. The tree is reset
 // for the next decision (as in the paper) unless reuse_tree is set.
@@ -192,9 +207,14 @@ class MctsPlanner {
   void evaluate_values(int node);
   // goal_value scaled by the established final the landing ends (goal_full_final).
   double landing_value(const ApproachProgress& approach) const;
-  // A flying agent's value: its cost-map value, or goal_established_fraction
+  // A flying arrival's value: its cost-map value, or goal_established_fraction
   // of the landing its established run is on course for when that is more.
   double flying_value(const AgentNodeState& agent) const;
+  // A flying departure's value: its progress along its departure path
+  // (ReferenceModel::progress), else half its share of the way out to the exit ring.
+  double departure_value(int situation_index, const AgentNodeState& agent) const;
+  // The reference-model key of situation agent i (kind from its task).
+  AgentKey agent_key(int situation_index) const;
   // Does a move's sample p, at along-track distance `along` (the previous
   // sample's: along_before), descending at vertical_rate, cross runway's
   // gate low over its strip (a would-be landing)?

@@ -55,10 +55,12 @@ class CostMapValueModel : public ValueModel {
 // is from its path (only the differences between primitives matter).
 //
 // Which path: the one assigned to the agent's id (set_agent_path: the ego's
-// arrival path from its runway and entry direction), otherwise the arrival
-// path of the agent's goal runway that passes closest to its current
-// position (other aircraft: their entry direction is unknown, the nearest
-// arrival path is the most plausible one they fly).
+// arrival path from its runway and entry direction, or its departure path
+// from its runway to its exit direction), otherwise the path of the agent's
+// kind (AgentKey::kind: arrival paths for arrivals, departure paths for
+// departures) and goal runway that passes closest to its current position
+// (other aircraft: their entry or exit direction is unknown, the nearest
+// such path is the most plausible one they fly).
 //
 // Phase: with an airport, an aircraft whose closest point on its arrival
 // path lies within the last circuit_zone metres of it (base and final, and
@@ -78,6 +80,12 @@ class PathReferenceModel : public ReferenceModel {
   static constexpr double kPilotVerticalWeight = 4.0;
   // And its kernel temperature near the runway (~reference/circuit_temperature_m) [m].
   static constexpr double kPilotCircuitTemperature = 50.0;
+  // progress() discounts the share of the path flown by exp(-distance / this):
+  // an aircraft 2 km off its path is worth about a third of what the same
+  // point on the path is (a departure's value must fall as it strays, or
+  // cutting straight across towards the path's end would score like flying
+  // it). 2 km is the pattern's scale (downwind 1.4 km out, 2 km entry leg).
+  static constexpr double kProgressDistanceScale = 2000.0;  // [m]
 
   // Throws std::invalid_argument for a non-positive or non-finite temperature.
   PathReferenceModel(const ReferencePathSet& paths, double temperature = kDefaultTemperature);
@@ -103,15 +111,20 @@ class PathReferenceModel : public ReferenceModel {
   void set_temperature(double temperature);
 
   // The path index used for `agent` at `position`, -1 when there is none
-  // (no assignment and no arrival path for its goal runway).
+  // (no assignment and no path of its kind for its goal runway).
   int path_for(const AgentKey& agent, const Eigen::Vector3d& position) const;
 
   // Throws std::out_of_range when the agent has no path (see path_for).
   void distribution(const AgentKey& agent, const Pose& start, const SuccessorTrajectories& successors,
                     Eigen::Ref<Eigen::ArrayXd> out) const override;
-  // The path that guides `agent` at `position`: its arrival path, or its
-  // runway's circuit in the circuit zone (nullptr when it has none).
+  // The path that guides `agent` at `position`: its (arrival or departure)
+  // path, or, for arrivals, its runway's circuit in the circuit zone (nullptr
+  // when it has none).
   const ReferencePath* guiding_path(const AgentKey& agent, const Eigen::Vector3d& position) const;
+  // (arc length of the closest point of path_for's path / its length) *
+  // exp(-distance to it / kProgressDistanceScale): in [0, 1], NaN when the
+  // agent has no path.
+  double progress(const AgentKey& agent, const Eigen::Vector3d& position) const override;
 
  private:
   // path_for, and (when on_it is given) where `position` projects onto that path.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -15,6 +16,9 @@
 
 namespace sorts {
 
+// What an aircraft is doing: landing (arrival) or leaving (departure).
+enum class Task : uint8_t { kArrival = 0, kDeparture = 1 };
+
 struct AgentInput {
   int id = 0;
   Pose pose;                  // position [m] map frame (z MSL), heading [rad]
@@ -25,7 +29,11 @@ struct AgentInput {
   // track than the intent model reads is extended backwards at constant
   // velocity from the oldest sample.
   std::vector<Eigen::Vector3d> history;
-  int goal_runway = 0;        // index into Airport::runways
+  int goal_runway = 0;        // index into Airport::runways (departures: the runway it took off from)
+  Task task = Task::kArrival;
+  // Departures: the index into Airport::entry_directions it leaves towards,
+  // -1 when not known (other traffic: nobody told us). Arrivals: always -1.
+  int exit_direction = -1;
   bool is_ego = false;
   // Landed and rolling out (sorts/AircraftState on_runway): the sim time at
   // which it was first seen on the runway, NaN while it flies. Such an
@@ -34,7 +42,10 @@ struct AgentInput {
   // reciprocal) until landed_at + Airport::runway_use.occupancy. Its
   // airspeed may be 0.
   double landed_at = std::numeric_limits<double>::quiet_NaN();
+  // A departure on its take-off roll is on the runway too (landed_at = when
+  // first seen there), and is the same runway traffic until then.
   bool on_runway() const { return !std::isnan(landed_at); }
+  bool departing() const { return task == Task::kDeparture; }
 };
 
 struct Situation {
@@ -57,11 +68,20 @@ Eigen::Vector3d track_position(const AgentInput& agent, double seconds_ago);
 // landed_at + occupancy of the aircraft on its strip, -infinity when none is.
 double runway_free_at(const Situation& situation, const Airport& airport, int runway);
 
+// The goal code of an agent for the intent model (sorts/IntentNode goals):
+// an arrival's goal runway (0 = "08", 1 = "26"); a departure with a known
+// exit 2 + the index of the exit's name in N, NE, E, SE, S, SW, W, NW (by
+// the entry direction's name, not its index; -1 when the name is none of
+// them); a departure with an unknown exit -1 (the model's "unknown" slot).
+int intent_goal_code(const Airport& airport, const AgentInput& agent);
+
 // Throws std::invalid_argument with a message naming the agent and the
 // problem: no agents, not exactly one ego, duplicate ids, non-finite numbers
 // (position, heading, airspeed, history), non-positive airspeed of a flying
 // aircraft, an empty history, an unknown goal runway, an ego on the runway
-// (it has landed: there is nothing to plan).
+// (it has landed: there is nothing to plan), an exit direction outside
+// [-1, number of entry directions), an arrival with an exit direction, a
+// departing ego without one.
 void validate_situation(const Situation& situation, const Airport& airport);
 
 }  // namespace sorts

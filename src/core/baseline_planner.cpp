@@ -40,7 +40,7 @@ Decision BaselinePlanner::plan(const Situation& s) {
   batch_.goals.clear();
   batch_.clear_nodes();
   for (const AgentInput& a : s.agents) {
-    batch_.goals.push_back(a.goal_runway);
+    batch_.goals.push_back(intent_goal_code(airport_, a));
     for (int j = 0; j < batch_.history_length; ++j) {
       const Eigen::Vector3d p = track_position(a, (batch_.history_length - 1 - j) * batch_.dt);
       batch_.positions.insert(batch_.positions.end(), {p.x(), p.y(), p.z()});
@@ -50,7 +50,8 @@ Decision BaselinePlanner::plan(const Situation& s) {
   intent_.predict(batch_, p_theta_);
 
   library_.place_all(e.pose, successors_);
-  reference_.distribution(AgentKey{ego, e.id, e.goal_runway}, e.pose, successors_, p_r_);
+  reference_.distribution(AgentKey{ego, e.id, e.goal_runway, e.departing() ? PathKind::kDeparture : PathKind::kArrival},
+                          e.pose, successors_, p_r_);
 
   Decision d;
   d.tree_agent_ids.push_back(e.id);

@@ -164,6 +164,20 @@ Airport airport_from_yaml(const std::string& text, const std::string& source) {
   if (airport.runway_use.strip_half_width <= 0.0) throw ru.error("strip_half_width_m", "must be positive");
   if (airport.runway_use.calm_wind < 0.0) throw ru.error("calm_wind_kt", "must be >= 0");
 
+  const YAML::Node dep = r.child(a, "departure");
+  const Reader rd(source, "airport.departure.");
+  DepartureCriteria& departure = airport.departure;
+  departure.exit_radius = rd.number(dep, "exit_radius_m");
+  departure.sector_half_width = units::deg(rd.number(dep, "sector_half_width_deg"));
+  departure.min_height = rd.number(dep, "min_height_agl_m");
+  if (departure.exit_radius <= 0.0 || departure.exit_radius >= airport.boundary_radius) {
+    throw rd.error("exit_radius_m", "must be positive and below boundary_radius_m");
+  }
+  if (departure.sector_half_width <= 0.0 || departure.sector_half_width > units::deg(180.0)) {
+    throw rd.error("sector_half_width_deg", "must be in (0, 180]");
+  }
+  if (departure.min_height <= 0.0) throw rd.error("min_height_agl_m", "must be positive");
+
   const YAML::Node runways = r.child(a, "runways");
   if (!runways.IsSequence() || runways.size() == 0) throw r.error("runways", "must be a non-empty list");
   for (size_t i = 0; i < runways.size(); ++i) {

@@ -36,7 +36,9 @@ LandingSequence landing_sequence(const Situation& s, const Airport& airport, con
     }
     q.strip.push_back(strip);
     q.ids.push_back(a.id);
-    if (a.on_runway()) {
+    // Aircraft on the runway have landed (or are rolling for take-off), and
+    // departures land nowhere: none of them is in the sequence.
+    if (a.on_runway() || a.departing()) {
       q.to_go.push_back(nan);
       q.expected_at.push_back(nan);
       continue;

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sorts/departure.h"
 #include "sorts/pattern_circuit.h"
 #include "sorts/tcpa.h"
 #include "sorts/trajectory.h"
@@ -106,7 +107,15 @@ void MctsPlanner::prepare(const Situation& s) {
   }
 
   // Aircraft on the runway keep it (and its reciprocal) occupied until they
-  // turn off; after that they are no obstacle.
+  // turn off; after that they are no obstacle. A departure on its take-off
+  // roll is on the runway in the picture too (landed_at = when it was first
+  // seen there) and is treated alike: it holds the strip until landed_at +
+  // occupancy, about when a light single has rolled, lifted off and climbed
+  // out past the departure end, and it rolls on at constant velocity until
+  // then. That errs on the safe side for arrivals (nobody counts on it
+  // leaving sooner); once airborne it is no longer on_runway in the next
+  // picture and becomes flying traffic (a tree agent or a predicted other),
+  // which occupies no runway.
   runway_free_at_.resize(airport_.runways.size());
   for (size_t r = 0; r < airport_.runways.size(); ++r) runway_free_at_[r] = runway_free_at(s, airport_, static_cast<int>(r));
   other_gone_at_.clear();
@@ -127,7 +136,7 @@ void MctsPlanner::prepare(const Situation& s) {
   batch_.dt = intent_.history_dt();
   batch_.wind = s.wind;
   batch_.goals.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) batch_.goals[static_cast<size_t>(i)] = s.agents[static_cast<size_t>(i)].goal_runway;
+  for (int i = 0; i < n; ++i) batch_.goals[static_cast<size_t>(i)] = intent_goal_code(airport_, s.agents[static_cast<size_t>(i)]);
   batch_.clear_nodes();
   batch_.positions.reserve(static_cast<size_t>(config_.batch_size) * n * batch_.history_length * 3);
   batch_.mover.reserve(static_cast<size_t>(config_.batch_size));
@@ -257,6 +266,7 @@ void MctsPlanner::init_root() {
 }
 
 ApproachProgress MctsPlanner::approach_so_far(const AgentInput& a) const {
+  if (a.departing()) return ApproachProgress{};  // it is not approaching anything
   Eigen::Matrix3Xd track(3, static_cast<Eigen::Index>(a.history.size()));
   for (size_t k = 0; k < a.history.size(); ++k) track.col(static_cast<Eigen::Index>(k)) = a.history[k];
   Eigen::VectorXd course, climb;
@@ -277,20 +287,46 @@ int MctsPlanner::next_mover(const AgentNodeState* states, int after) const {
   return -1;
 }
 
+AgentKey MctsPlanner::agent_key(int situation_index) const {
+  const AgentInput& a = situation_->agents[static_cast<size_t>(situation_index)];
+  return AgentKey{situation_index, a.id, a.goal_runway, a.departing() ? PathKind::kDeparture : PathKind::kArrival};
+}
+
 void MctsPlanner::evaluate_values(int node) {
   const AgentNodeState* st = tree_.states(node);
   float* v = tree_.values(node);
   for (size_t j = 0; j < tree_agents_.size(); ++j) {
+    const int si = tree_agents_[j];
+    const bool departing = situation_->agents[static_cast<size_t>(si)].departing();
     if (st[j].status == AgentStatus::kReachedGoal) {
-      v[j] = static_cast<float>(landing_value(st[j].approach));
+      // A departure that left through its sector, high enough, has done what
+      // it came to do: the whole goal value (there is no final to grade).
+      v[j] = static_cast<float>(departing ? config_.goal_value : landing_value(st[j].approach));
     } else if (st[j].status == AgentStatus::kLeftBoundary) {
       v[j] = static_cast<float>(config_.boundary_value);
     } else if (st[j].status == AgentStatus::kRunwayConflict) {
       v[j] = static_cast<float>(config_.collision_value);
+    } else if (departing) {
+      v[j] = static_cast<float>(departure_value(si, st[j]));
     } else {
       v[j] = static_cast<float>(flying_value(st[j]));
     }
   }
+}
+
+double MctsPlanner::departure_value(int situation_index, const AgentNodeState& agent) const {
+  // Never the cost map: it counts where landing traffic flies, and a
+  // departure that followed it would join the pattern rather than leave.
+  const double x = reference_.progress(agent_key(situation_index), agent.position);
+  if (std::isfinite(x)) return std::clamp(x, 0.0, 1.0);
+  // The reference model cannot tell (no departure path): all that is known
+  // is that leaving means getting out to the exit ring, so the farther from
+  // the field the better. At most half of a path's full progress (a weak,
+  // directionless hint, well below the goal value): the sector and height
+  // are enforced by the terminal test, where a wrong-sector or low crossing
+  // is worth boundary_value.
+  const double r = (agent.position.head<2>() - airport_.reference_point).norm();
+  return 0.5 * std::clamp(r / airport_.departure.exit_radius, 0.0, 1.0);
 }
 
 double MctsPlanner::flying_value(const AgentNodeState& agent) const {
@@ -322,14 +358,38 @@ int MctsPlanner::create_child(int parent, int action) {
   AgentNodeState& a = st[m];
   const Pose start{a.position, a.heading};
   const PrimitiveSpec& spec = library_.spec(action);
-  const int runway = situation_->agents[static_cast<size_t>(tree_agents_[static_cast<size_t>(m)])].goal_runway;
+  const AgentInput& input = situation_->agents[static_cast<size_t>(tree_agents_[static_cast<size_t>(m)])];
+  const int runway = input.goal_runway;
   const double c0 = std::cos(start.heading), s0 = std::sin(start.heading);
   const int S = library_.samples();
-  // The move's samples (about 1 s apart) feed the agent's approach: it lands
+  // A departure: no approach, landing or runway test. Each step from one
+  // sample to the next that crosses the exit ring outward ends its flight
+  // (sorts/departure.h, the judge's definition): through its exit sector and
+  // high enough it has left (kReachedGoal, at that sample's time, like a
+  // landing); elsewhere or too low it fails as the judge fails it
+  // (kLeftBoundary). With an unknown exit (-1) every crossing that is not
+  // too low is a departure (it is gone).
+  if (input.departing()) {
+    Eigen::Vector3d prev = start.position;
+    for (int k = 1; k < S; ++k) {
+      const double bx = library_.body_x()(action, k), by = library_.body_y()(action, k);
+      const Eigen::Vector3d p = start.position + Eigen::Vector3d(c0 * bx - s0 * by, s0 * bx + c0 * by,
+                                                                 library_.body_z()(action, k));
+      const DepartureCrossing crossing = departure_crossing(airport_, input.exit_direction, prev, p);
+      prev = p;
+      if (crossing == DepartureCrossing::kNone) continue;
+      a.position = p;
+      a.heading = units::wrap_angle(start.heading + spec.yaw_rate * library_.sample_time(k));
+      a.landed_at = root_time_ + library_.duration() * a.steps + library_.sample_time(k);
+      a.status = crossing == DepartureCrossing::kExit ? AgentStatus::kReachedGoal : AgentStatus::kLeftBoundary;
+      break;
+    }
+  }
+  // The move's samples (about 1 s apart) feed an arrival's approach: it lands
   // at the sample that crosses the threshold after an established final
   // (sorts/landing.h, the judge's definition); onto an occupied runway that
   // is a runway conflict.
-  for (int k = 1; k < S; ++k) {
+  for (int k = 1; k < S && !input.departing(); ++k) {
     const double bx = library_.body_x()(action, k), by = library_.body_y()(action, k);
     const Eigen::Vector3d p = start.position + Eigen::Vector3d(c0 * bx - s0 * by, s0 * bx + c0 * by,
                                                                library_.body_z()(action, k));
@@ -389,15 +449,19 @@ bool MctsPlanner::low_over_threshold(int runway, double along_before, double alo
 double MctsPlanner::occupied_until(const AgentNodeState* states, int lander, int runway) const {
   double until = runway_free_at_[static_cast<size_t>(runway)];
   const double occupancy = airport_.runway_use.occupancy;
-  // Tree agents that landed on this path occupy its strip.
+  // Tree agents that landed on this path occupy its strip (departures that
+  // left reached their goal far out at the exit ring: they occupy nothing).
   for (size_t j = 0; j < tree_agents_.size(); ++j) {
     if (static_cast<int>(j) == lander || states[j].status != AgentStatus::kReachedGoal) continue;
-    const int r = situation_->agents[static_cast<size_t>(tree_agents_[j])].goal_runway;
+    const AgentInput& other = situation_->agents[static_cast<size_t>(tree_agents_[j])];
+    if (other.departing()) continue;
+    const int r = other.goal_runway;
     if (airport_.same_strip(r, runway)) until = std::max(until, states[j].landed_at + occupancy);
   }
   // Aircraft ahead in the landing sequence keep the runway for themselves
   // until they are expected to have landed and cleared it (unless they
   // landed, or stopped, on this path already: then the above holds).
+  // Departures are never in the sequence (sorts/landing_sequence.h).
   const int me = tree_agents_[static_cast<size_t>(lander)];
   for (int i = 0; i < static_cast<int>(situation_->agents.size()); ++i) {
     if (i == me || !sequence_.ahead(i, me)) continue;
@@ -548,8 +612,7 @@ bool MctsPlanner::expand(int node) {
     return false;
   }
   const int si = tree_agents_[static_cast<size_t>(m)];
-  const AgentInput& a = situation_->agents[static_cast<size_t>(si)];
-  reference_.distribution(AgentKey{si, a.id, a.goal_runway}, start, successors_, p_r_);
+  reference_.distribution(agent_key(si), start, successors_, p_r_);
   for (int i = 0; i < A; ++i) {
     if (!(p_r_(i) >= 0.0) || !std::isfinite(p_r_(i))) {
       throw std::runtime_error("planner: the reference model returned a negative or non-finite probability");

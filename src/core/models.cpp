@@ -2,6 +2,7 @@
 
 #include "sorts/pattern_circuit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -68,7 +69,7 @@ int PathReferenceModel::path_and_projection(const AgentKey& agent, const Eigen::
     if (on_it) *on_it = closest_point(paths_.path(it->second), position);
     return it->second;
   }
-  // Nearest arrival path of the goal runway: a handful of paths, each
+  // Nearest path of the agent's kind (arrival or departure) and goal runway: a handful of paths, each
   // closest_point prunes by bounding spheres, so this costs far less than
   // scoring the 252 primitives below.
   int best = -1;
@@ -76,7 +77,7 @@ int PathReferenceModel::path_and_projection(const AgentKey& agent, const Eigen::
   best_p.distance = std::numeric_limits<double>::infinity();
   for (int i = 0; i < paths_.size(); ++i) {
     const ReferencePath& p = paths_.path(i);
-    if (p.kind != PathKind::kArrival || p.runway != agent.goal_runway) continue;
+    if (p.kind != agent.kind || p.runway != agent.goal_runway) continue;
     const PathProjection q = closest_point(p, position);
     if (q.distance < best_p.distance) {
       best_p = q;
@@ -88,14 +89,25 @@ int PathReferenceModel::path_and_projection(const AgentKey& agent, const Eigen::
 }
 
 const ReferencePath* PathReferenceModel::guiding_path(const AgentKey& agent, const Eigen::Vector3d& position) const {
-  PathProjection at;  // where the agent projects onto its arrival path, found with the path itself
+  PathProjection at;  // where the agent projects onto its path, found with the path itself
   const int path = path_and_projection(agent, position, circuit_zone_ > 0.0 ? &at : nullptr);
   if (path < 0) return nullptr;
-  const ReferencePath& arrival = paths_.path(path);
-  const bool circuit = circuit_zone_ > 0.0 && arrival.kind == PathKind::kArrival && arrival.runway >= 0 &&
-                       arrival.runway < static_cast<int>(circuits_.size()) &&
-                       arrival.length() - at.arc_length < circuit_zone_;
-  return circuit ? &circuits_[static_cast<size_t>(arrival.runway)] : &arrival;
+  const ReferencePath& own = paths_.path(path);
+  // Only an arrival's base and final hand over to the circuit; a departure
+  // follows its own path all the way out.
+  const bool circuit = circuit_zone_ > 0.0 && own.kind == PathKind::kArrival && own.runway >= 0 &&
+                       own.runway < static_cast<int>(circuits_.size()) &&
+                       own.length() - at.arc_length < circuit_zone_;
+  return circuit ? &circuits_[static_cast<size_t>(own.runway)] : &own;
+}
+
+double PathReferenceModel::progress(const AgentKey& agent, const Eigen::Vector3d& position) const {
+  PathProjection at;
+  const int path = path_and_projection(agent, position, &at);
+  if (path < 0 || !position.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  const double length = paths_.path(path).length();
+  const double share = length > 0.0 ? std::clamp(at.arc_length / length, 0.0, 1.0) : 0.0;
+  return share * std::exp(-at.distance / kProgressDistanceScale);
 }
 
 void PathReferenceModel::distribution(const AgentKey& agent, const Pose& start, const SuccessorTrajectories& succ,
@@ -103,7 +115,7 @@ void PathReferenceModel::distribution(const AgentKey& agent, const Pose& start, 
   const ReferencePath* guide = guiding_path(agent, start.position);
   if (guide == nullptr) {
     throw std::out_of_range("reference model: no reference path for aircraft " + std::to_string(agent.id) +
-                            " (no assignment and no arrival path for runway index " +
+                            " (no assignment and no " + path_kind_name(agent.kind) + " path for runway index " +
                             std::to_string(agent.goal_runway) + ")");
   }
   const ReferencePath& ref = *guide;

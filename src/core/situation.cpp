@@ -62,6 +62,17 @@ double runway_free_at(const Situation& s, const Airport& airport, int runway) {
   return free_at;
 }
 
+int intent_goal_code(const Airport& airport, const AgentInput& a) {
+  if (!a.departing()) return a.goal_runway;
+  if (a.exit_direction < 0 || a.exit_direction >= static_cast<int>(airport.entry_directions.size())) return -1;
+  static const char* const kCompass[] = {"N", "NE", "E", "SE", "S", "SW", "W", "NW"};
+  const std::string& name = airport.entry_directions[static_cast<size_t>(a.exit_direction)].name;
+  for (int k = 0; k < 8; ++k) {
+    if (name == kCompass[k]) return 2 + k;
+  }
+  return -1;
+}
+
 void validate_situation(const Situation& s, const Airport& airport) {
   if (s.agents.empty()) throw std::invalid_argument("situation: no agents");
   if (!std::isfinite(s.time)) throw std::invalid_argument("situation: non-finite time");
@@ -88,6 +99,20 @@ void validate_situation(const Situation& s, const Airport& airport) {
     if (a.goal_runway < 0 || a.goal_runway >= static_cast<int>(airport.runways.size())) {
       fail(a, i, "has an unknown goal runway index " + std::to_string(a.goal_runway) + " (airport has " +
                      std::to_string(airport.runways.size()) + " runways)");
+    }
+    if (a.task != Task::kArrival && a.task != Task::kDeparture) {
+      fail(a, i, "has an unknown task " + std::to_string(static_cast<int>(a.task)));
+    }
+    if (a.exit_direction < -1 || a.exit_direction >= static_cast<int>(airport.entry_directions.size())) {
+      fail(a, i, "has an unknown exit direction index " + std::to_string(a.exit_direction) + " (airport has " +
+                     std::to_string(airport.entry_directions.size()) + " entry directions; -1: not known)");
+    }
+    if (!a.departing() && a.exit_direction != -1) {
+      fail(a, i, "is an arrival with an exit direction (" + std::to_string(a.exit_direction) +
+                     "): only departures have one");
+    }
+    if (a.departing() && a.is_ego && a.exit_direction == -1) {
+      fail(a, i, "is the ego and departing without an exit direction: the planner needs to know where it leaves");
     }
   }
 }

@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include <dynamic_reconfigure/server.h>
@@ -177,6 +178,8 @@ class PlannerNode {
     std::string type_error;
     runway_name_ = string_param(pnh_, "runway", "08", &type_error);
     entry_name_ = string_param(pnh_, "entry", "W", &type_error);
+    task_name_ = string_param(pnh_, "task", "arrival", &type_error);
+    exit_name_ = string_param(pnh_, "exit", "", &type_error);
     traffic_runway_name_ = string_param(pnh_, "traffic_runway", "", &type_error);
     resolve_goal();
     if (!type_error.empty()) {
@@ -245,13 +248,32 @@ class PlannerNode {
   }
 
  private:
+  // The ego's goal: an arrival to ~runway via ~entry (its arrival path), or
+  // with ~task departure a departure from ~runway towards ~exit (its
+  // departure path; ~entry is not read).
   void resolve_goal() {
     goal_runway_ = airport_.runway_index(runway_name_);
+    departing_ = task_name_ == "departure";
     const int entry = airport_.entry_index(entry_name_);
+    exit_direction_ = departing_ ? airport_.entry_index(exit_name_) : -1;
     traffic_runway_ = traffic_runway_name_.empty() ? goal_runway_ : airport_.runway_index(traffic_runway_name_);
     goal_error_.clear();
-    if (goal_runway_ < 0) {
+    if (task_name_ != "arrival" && task_name_ != "departure") {
+      goal_error_ = "~task must be 'arrival' or 'departure', not '" + task_name_ + "'";
+    } else if (goal_runway_ < 0) {
       goal_error_ = "unknown runway '" + runway_name_ + "' (~runway)";
+    } else if (departing_) {
+      const int path = exit_direction_ < 0 ? -1 : paths_.index(sorts::PathKind::kDeparture, goal_runway_,
+                                                               exit_direction_);
+      if (exit_direction_ < 0) {
+        goal_error_ = "unknown exit direction '" + exit_name_ + "' (~exit) of a departure";
+      } else if (traffic_runway_ < 0) {
+        goal_error_ = "unknown runway '" + traffic_runway_name_ + "' (~traffic_runway)";
+      } else if (path < 0) {
+        goal_error_ = "no departure reference path from runway " + runway_name_ + " to " + exit_name_;
+      } else {
+        reference_->set_agent_path(aircraft_id_, path);
+      }
     } else if (entry < 0) {
       goal_error_ = "unknown entry direction '" + entry_name_ + "' (~entry)";
     } else if (traffic_runway_ < 0) {
@@ -307,6 +329,10 @@ class PlannerNode {
     observed_.clear();
     for (const sorts::AircraftState& a : msg->aircraft) {
       if (finite_state(a)) observed_.push_back(observed(a));
+      // Nobody announces a departure on our frequency here: an aircraft
+      // whose first report this episode is on the runway is taking off
+      // (a landing one flew in first). Its exit stays unknown.
+      if (seen_.insert(a.id).second && a.on_runway) departing_ids_.insert(a.id);
     }
     tracks_.observe(t, observed_);
     if (msg->decision) decide(*msg);
@@ -319,6 +345,8 @@ class PlannerNode {
   void start_episode() {
     intent_->clear_cache();
     intent_->reset_stats();  // intent_fallbacks counts this episode's decisions
+    seen_.clear();
+    departing_ids_.clear();
     rebuild_planners();
     goal_unread_ = true;
   }
@@ -326,20 +354,31 @@ class PlannerNode {
   // The episode manager sets ~runway and ~entry before each episode; a
   // cached read costs nothing when they have not changed.
   void refresh_goal() {
-    std::string runway, entry;
+    std::string runway, entry, task = "arrival", exit;
     // The first decision of an episode reads the master: a cached value is
     // updated by a message that may not have arrived yet.
     const bool fresh = goal_unread_;
     goal_unread_ = false;
-    const bool have = fresh ? pnh_.getParam("runway", runway) && pnh_.getParam("entry", entry)
-                            : pnh_.getParamCached("runway", runway) && pnh_.getParamCached("entry", entry);
-    if (have &&
-        (runway != runway_name_ || entry != entry_name_)) {
+    auto read = [&](const char* key, std::string& value) {
+      return fresh ? pnh_.getParam(key, value) : pnh_.getParamCached(key, value);
+    };
+    const bool have = read("runway", runway) && read("entry", entry);
+    // ~task and ~exit are optional (an arrival without them).
+    read("task", task);
+    read("exit", exit);
+    if (have && (runway != runway_name_ || entry != entry_name_ || task != task_name_ || exit != exit_name_)) {
       runway_name_ = runway;
       entry_name_ = entry;
+      task_name_ = task;
+      exit_name_ = exit;
       resolve_goal();
-      ROS_INFO("sorts_planner %d: goal now runway %s via entry %s", aircraft_id_, runway_name_.c_str(),
-               entry_name_.c_str());
+      if (departing_) {
+        ROS_INFO("sorts_planner %d: goal now a departure from runway %s towards %s", aircraft_id_,
+                 runway_name_.c_str(), exit_name_.c_str());
+      } else {
+        ROS_INFO("sorts_planner %d: goal now runway %s via entry %s", aircraft_id_, runway_name_.c_str(),
+                 entry_name_.c_str());
+      }
     }
   }
 
@@ -366,6 +405,13 @@ class PlannerNode {
     bool have_ego = false;
     for (const sorts::AircraftState& a : msg.aircraft) {
       const bool ego = a.id == aircraft_id_;
+      if (ego && a.on_runway && departing_) {
+        // The take-off roll: the simulator flies it until it is 50 ft up.
+        if (!ego_rolling_) ROS_INFO("sorts_planner %d: aircraft %d is on its take-off roll; planning once airborne",
+                                    aircraft_id_, aircraft_id_);
+        ego_rolling_ = true;
+        return;
+      }
       if (ego && a.on_runway) {
         // Landed: the simulator rolls it out; nothing to decide until the next episode.
         if (!ego_landed_) ROS_INFO("sorts_planner %d: aircraft %d is on the runway (landed); not planning",
@@ -391,6 +437,10 @@ class PlannerNode {
       in.vertical_rate = a.vertical_rate;
       in.is_ego = ego;
       in.goal_runway = ego ? goal_runway_ : traffic_runway_;
+      if (ego ? departing_ : departing_ids_.count(a.id) > 0) {
+        in.task = sorts::Task::kDeparture;
+        in.exit_direction = ego ? exit_direction_ : -1;
+      }
       if (a.on_runway) {
         const double since = tracks_.on_runway_since(a.id);
         in.landed_at = std::isnan(since) ? t : since;
@@ -405,6 +455,7 @@ class PlannerNode {
     coasted_.clear();
     for (sorts::AgentInput& in : tracks_.coast(t, present, aircraft_id_, traffic_runway_)) {
       coasted_.push_back(in.id);
+      if (departing_ids_.count(in.id) > 0) in.task = sorts::Task::kDeparture;
       situation_.agents.push_back(std::move(in));
     }
     if (!have_ego) {
@@ -417,6 +468,7 @@ class PlannerNode {
     if (ego_absent_) ROS_INFO("sorts_planner %d: aircraft %d is in the picture; planning", aircraft_id_, aircraft_id_);
     ego_absent_ = false;
     ego_landed_ = false;
+    ego_rolling_ = false;
     intent_->begin_decision();
     sorts::Decision d;
     try {
@@ -527,14 +579,20 @@ class PlannerNode {
   std::unique_ptr<sorts::BaselinePlanner> baseline_;
   std::unique_ptr<dynamic_reconfigure::Server<sorts::PlannerNodeConfig>> reconfigure_;
   std::string runway_name_, entry_name_, traffic_runway_name_, goal_error_;
+  std::string task_name_ = "arrival", exit_name_;
   int goal_runway_ = -1, traffic_runway_ = -1;
+  bool departing_ = false;   // the ego's task (~task departure)
+  int exit_direction_ = -1;  // its exit (~exit), an index into Airport::entry_directions
+  bool ego_rolling_ = false;
+  // Ids seen this episode, and those first seen on the runway (departures).
+  std::unordered_set<int> seen_, departing_ids_;
   bool ego_absent_ = false;
   bool ego_landed_ = false;
   sorts::TrafficTracks tracks_;
   std::vector<sorts::ObservedAircraft> observed_;  // the last picture's, reused
   std::vector<int32_t> coasted_;  // ids predicted through a gap at the last decision
   double last_picture_time_ = -1.0;
-  bool goal_unread_ = true;  // the next decision reads ~runway / ~entry from the master
+  bool goal_unread_ = true;  // the next decision reads ~runway / ~entry / ~task / ~exit from the master
   bool tree_markers_ = false;
   int max_marker_edges_ = 3000;
   sorts::Situation situation_;

@@ -15,6 +15,7 @@ using sorts::Airport;
 namespace sorts {
 void bind_maps(py::module_& m);     // reference paths and cost map: bindings_maps.cpp
 void bind_landing(py::module_& m);  // the stabilised-approach landing: bindings_landing.cpp
+void bind_departure(py::module_& m);  // when a departure has left: bindings_departure.cpp
 }  // namespace sorts
 using sorts::PrimitiveLibrary;
 
@@ -162,6 +163,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("goal", &Airport::goal)
       .def_readonly("landing", &Airport::landing)
       .def_readonly("runway_use", &Airport::runway_use)
+      .def_readonly("departure", &Airport::departure)
       .def_readonly("runways", &Airport::runways)
       .def_readonly("entry_directions", &Airport::entry_directions)
       .def("pattern_altitude_msl", &Airport::pattern_altitude_msl)
@@ -196,5 +198,6 @@ PYBIND11_MODULE(_core, m) {
         py::arg("source"));
 
   sorts::bind_landing(m);  // the stabilised-approach landing
+  sorts::bind_departure(m);  // when a departure has left (registers DepartureCriteria)
   sorts::bind_maps(m);  // reference paths, cost map
 }

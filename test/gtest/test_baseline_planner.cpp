@@ -175,3 +175,34 @@ TEST(BaselineAndSorts, BothLandASingleAircraftFromTheEntry) {
     EXPECT_TRUE(landed) << (which == 0 ? "baseline" : "sorts") << " did not land";
   }
 }
+
+// A departing ego: the baseline asks the reference model about a departure
+// (AgentKey::kind) and gives the intent model the departures' goal codes.
+TEST(BaselinePlanner, ADepartureIsGuidedAsADeparture) {
+  struct Recording : sorts::ReferenceModel, sorts::IntentModel {
+    std::vector<sorts::PathKind> kinds;
+    std::vector<int> goals;
+    void distribution(const sorts::AgentKey& key, const sorts::Pose&, const sorts::SuccessorTrajectories&,
+                      Eigen::Ref<Eigen::ArrayXd> out) const override {
+      const_cast<Recording*>(this)->kinds.push_back(key.kind);
+      out.setOnes();
+    }
+    int history_length() const override { return 5; }
+    void predict(const sorts::IntentBatch& batch, Eigen::Ref<sorts::PrimitiveRows> out) override {
+      goals = batch.goals;
+      out.setOnes();
+    }
+  } rec;
+  sorts::BaselinePlanner planner(sorts::BaselineConfig{}, L(), A(), rec, rec);
+  sorts::Situation s = head_on(12000.0);
+  s.agents[0].task = sorts::Task::kDeparture;
+  s.agents[0].exit_direction = A().entry_index("E");
+  s.agents[1].task = sorts::Task::kDeparture;  // exit unknown
+  EXPECT_GE(planner.plan(s).primitive, 0);
+  EXPECT_EQ(rec.kinds, std::vector<sorts::PathKind>{sorts::PathKind::kDeparture});
+  EXPECT_EQ(rec.goals, (std::vector<int>{2 + 2, -1}));  // E, unknown
+  s.agents[0] = fixtures::straight_agent(1, {-6000, 3000, 700}, 0.0, u::knots(100), 1, true);
+  planner.plan(s);
+  EXPECT_EQ(rec.kinds.back(), sorts::PathKind::kArrival);
+  EXPECT_EQ(rec.goals, (std::vector<int>{1, -1}));
+}

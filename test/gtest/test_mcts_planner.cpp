@@ -11,8 +11,10 @@
 #include <gtest/gtest.h>
 
 #include "planner_fixtures.h"
+#include "sorts/departure.h"
 #include "sorts/landing_sequence.h"
 #include "sorts/mcts_planner.h"
+#include "sorts/models.h"
 #include "sorts/pattern_circuit.h"
 #include "standin_models.h"
 #include "sorts/trajectory.h"
@@ -974,4 +976,331 @@ TEST(MctsPlanner, ClosedLoopThreeConvergingAircraftKeepSeparation) {
     }
   }
   EXPECT_GT(min_d, 500.0);
+}
+
+// ---- Departures ------------------------------------------------------------------------
+
+namespace {
+
+// Climbing out of runway 26, just past its departure end (x = 0), on runway
+// heading at ~field + 100 m, climbing 500 ft/min at 80 kt, towards `exit`.
+sorts::AgentInput departing_ego_26(const std::string& exit, int id = 1) {
+  sorts::AgentInput a;
+  a.id = id;
+  a.is_ego = true;
+  a.task = sorts::Task::kDeparture;
+  a.goal_runway = A().runway_index("26");
+  a.exit_direction = A().entry_index(exit);
+  a.pose.heading = A().runways[static_cast<size_t>(a.goal_runway)].landing_heading;
+  a.airspeed = u::knots(80);
+  a.vertical_rate = u::fpm(500);
+  a.pose.position = Eigen::Vector3d(-300.0, 0.0, A().field_elevation + 100.0);
+  const Eigen::Vector3d v(a.airspeed * std::cos(a.pose.heading), a.airspeed * std::sin(a.pose.heading), a.vertical_rate);
+  for (int k = 10; k >= 0; --k) a.history.push_back(a.pose.position - k * v);
+  return a;
+}
+
+// Hand-built departure paths from runway 26 (the test's own, not the
+// committed artefact): climb out on runway heading to pattern altitude, then
+// turn towards the exit and straight out past the ring. W is ahead; E is
+// behind: a left turn (26 is left traffic: the pattern lies south) and back
+// east along y = -1500. An arrival path to 26 along the same climb-out line,
+// to show that departures are guided by departure paths only.
+sorts::ReferencePathSet departure_paths() {
+  const double field = A().field_elevation, pattern = A().pattern_altitude_msl();
+  std::ostringstream csv;
+  csv << "kind,runway,direction,index,x_m,y_m,z_m\n";
+  auto path = [&](const char* kind, const char* dir, const std::vector<Eigen::Vector3d>& pts) {
+    for (size_t i = 0; i < pts.size(); ++i) {
+      csv << kind << ",26," << dir << "," << i << "," << pts[i].x() << "," << pts[i].y() << "," << pts[i].z() << "\n";
+    }
+  };
+  path("departure", "W", {{0, 0, field + 30}, {-3000, 0, pattern}, {-11500, 0, pattern + 150}});
+  path("departure", "E", {{0, 0, field + 30}, {-3000, 0, pattern}, {-3000, -1500, pattern}, {11500, -1500, pattern + 150}});
+  path("arrival", "W", {{-9000, 0, pattern}, {0, 0, field + 50}, {1470, 0, field}});
+  return sorts::ReferencePathSet::parse(csv.str(), "departure_paths (test)", A());
+}
+
+// A value model that counts its calls (departures must never ask it).
+struct CountingValue : sorts::ValueModel {
+  mutable long calls = 0;
+  double value(const Eigen::Vector3d&, double, int) const override {
+    ++calls;
+    return 0.5;
+  }
+};
+
+// Uniform p_theta, recording the goal codes it is given.
+struct UniformIntent : sorts::IntentModel {
+  std::vector<int> goals;
+  int history_length() const override { return 10; }
+  void predict(const sorts::IntentBatch& batch, Eigen::Ref<sorts::PrimitiveRows> out) override {
+    goals = batch.goals;
+    out.setOnes();
+  }
+};
+
+// Flat p_r that records the kinds it is asked about; progress() a fixed
+// number (NaN: "cannot tell").
+struct RecordingReference : sorts::ReferenceModel {
+  explicit RecordingReference(double progress_value) : progress_value(progress_value) {}
+  double progress_value;
+  mutable std::vector<sorts::PathKind> kinds;
+  mutable long progress_calls = 0;
+  void distribution(const sorts::AgentKey& key, const sorts::Pose&, const sorts::SuccessorTrajectories&,
+                    Eigen::Ref<Eigen::ArrayXd> out) const override {
+    kinds.push_back(key.kind);
+    out.setOnes();
+  }
+  double progress(const sorts::AgentKey& key, const Eigen::Vector3d&) const override {
+    kinds.push_back(key.kind);
+    ++progress_calls;
+    return progress_value;
+  }
+};
+
+// What the judge says of one primitive flown from `start`: the first ring
+// crossing over its samples (kNone when it does not cross).
+sorts::DepartureCrossing judged_crossing(int exit, int primitive, const sorts::Pose& start) {
+  const Eigen::Matrix3Xd x = L().place(primitive, start);
+  for (Eigen::Index k = 1; k < x.cols(); ++k) {
+    const sorts::DepartureCrossing c = sorts::departure_crossing(A(), exit, x.col(k - 1), x.col(k));
+    if (c != sorts::DepartureCrossing::kNone) return c;
+  }
+  return sorts::DepartureCrossing::kNone;
+}
+
+// Closed loop for a departing ego: plan, fly the decision for the decision
+// interval, until its 1 Hz track crosses the exit ring (or max_decisions).
+struct DepartureFlight {
+  sorts::DepartureCrossing crossing = sorts::DepartureCrossing::kNone;
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();
+  Eigen::Vector3d min_xyz = Eigen::Vector3d::Constant(1e18);  // over the track flown
+  int decisions = 0;
+  std::string flown;
+};
+DepartureFlight fly_departure(sorts::MctsPlanner& planner, sorts::Situation s, int max_decisions) {
+  DepartureFlight f;
+  std::vector<Eigen::Vector3d> trace{s.agents[0].pose.position};
+  std::ostringstream flown;
+  const int exit = s.agents[0].exit_direction;
+  while (f.decisions < max_decisions && f.crossing == sorts::DepartureCrossing::kNone) {
+    const sorts::Decision d = planner.plan(s);
+    ++f.decisions;
+    if (d.primitive < 0) break;
+    const size_t from = trace.size();
+    fixtures::fly(s.agents[0], d.primitive, planner.config().decision_interval_s, &trace);
+    s.time += planner.config().decision_interval_s;
+    flown << "  t " << s.time << ": " << s.agents[0].pose.position.transpose() << "  hdg "
+          << u::to_deg(s.agents[0].pose.heading) << "\n";
+    for (size_t k = from; k < trace.size() && f.crossing == sorts::DepartureCrossing::kNone; ++k) {
+      f.crossing = sorts::departure_crossing(A(), exit, trace[k - 1], trace[k]);
+      f.at = trace[k];
+      f.min_xyz = f.min_xyz.cwiseMin(trace[k]);
+    }
+  }
+  f.flown = flown.str();
+  return f;
+}
+
+}  // namespace
+
+// The tree's terminal test for a departure is the judge's: a move that
+// crosses the exit ring through the exit sector high enough reaches the goal
+// (goal_value), one that crosses it too low or in another sector fails
+// (boundary_value); every other move flies on, worth its departure value
+// (here, without a reference path: half its share of the way out); the
+// cost map is never asked.
+TEST(MctsPlanner, ADepartureLeavesThroughItsSectorHighEnough) {
+  CountingValue value;
+  RecordingReference reference(std::numeric_limits<double>::quiet_NaN());
+  UniformIntent intent;
+  sorts::PlannerConfig c;
+  c.max_iterations = 1500;
+  sorts::MctsPlanner planner(c, L(), A(), value, reference, intent);
+  const double half = A().departure.sector_half_width;
+  struct Case {
+    double bearing;  // of the ego from the reference point, and its heading (straight out)
+    double agl;
+    const char* exit;
+  };
+  for (const Case& k : {Case{u::kPi, 330.0, "W"}, Case{u::kPi + 0.8 * half, 330.0, "W"},
+                        Case{u::kPi / 2, 330.0, "W"}, Case{u::kPi / 2, 330.0, "N"}}) {
+    sorts::AgentInput ego = departing_ego_26(k.exit);
+    const Eigen::Vector2d xy = A().reference_point + 9400.0 * Eigen::Vector2d(std::cos(k.bearing), std::sin(k.bearing));
+    ego.pose = sorts::Pose{Eigen::Vector3d(xy.x(), xy.y(), A().field_elevation + k.agl), k.bearing};
+    ego.vertical_rate = 0.0;
+    ego.history.assign(1, ego.pose.position);
+    planner.plan(single(ego));
+    const sorts::SearchTree& t = planner.tree();
+    int goals = 0, failures = 0, flying = 0;
+    for (int a = 0; a < L().size(); ++a) {
+      const int child = t.edges(0)[a].child;
+      if (child < 0) continue;
+      const sorts::DepartureCrossing judged = judged_crossing(ego.exit_direction, a, ego.pose);
+      const sorts::AgentNodeState& st = t.states(child)[0];
+      if (judged == sorts::DepartureCrossing::kExit) {
+        ++goals;
+        EXPECT_EQ(t.node(child).reason, sorts::TerminalReason::kGoal) << "primitive " << a;
+        EXPECT_EQ(st.status, sorts::AgentStatus::kReachedGoal);
+        EXPECT_FLOAT_EQ(t.values(child)[0], static_cast<float>(c.goal_value));
+        // It stops at the crossing sample, like a landing, at that time.
+        EXPECT_NEAR((st.position.head<2>() - A().reference_point).norm(), A().departure.exit_radius, 60.0);
+        EXPECT_GT(st.landed_at, 0.0);
+        EXPECT_LE(st.landed_at, L().duration());
+      } else if (judged != sorts::DepartureCrossing::kNone) {
+        ++failures;
+        EXPECT_EQ(t.node(child).reason, sorts::TerminalReason::kBoundary) << "primitive " << a;
+        EXPECT_FLOAT_EQ(t.values(child)[0], static_cast<float>(c.boundary_value));
+      } else {
+        ++flying;
+        EXPECT_EQ(t.node(child).reason, sorts::TerminalReason::kNone) << "primitive " << a;
+        const double r = (st.position.head<2>() - A().reference_point).norm();
+        EXPECT_NEAR(t.values(child)[0], 0.5 * std::min(r / A().departure.exit_radius, 1.0), 1e-5);
+      }
+    }
+    const bool in_sector = std::string(k.exit) == "N" || k.bearing > 3.0;
+    EXPECT_GT(in_sector ? goals : failures, 0) << "bearing " << k.bearing << " exit " << k.exit;
+    if (in_sector) {
+      EXPECT_GT(failures, 0) << "descending moves cross too low";  // 330 m AGL, -1000 ft/min
+      // The decision is a move that leaves.
+      EXPECT_EQ(judged_crossing(ego.exit_direction, planner.plan(single(ego)).primitive, ego.pose),
+                sorts::DepartureCrossing::kExit);
+    } else {
+      EXPECT_EQ(goals, 0);
+    }
+    EXPECT_GT(flying, 0);
+  }
+  EXPECT_EQ(value.calls, 0) << "a departure was valued by the cost map";
+  EXPECT_GT(reference.progress_calls, 0);
+  for (sorts::PathKind kind : reference.kinds) EXPECT_EQ(kind, sorts::PathKind::kDeparture);
+  // Its goal code for the intent model: 2 + the exit's compass index (N = 0).
+  ASSERT_EQ(intent.goals.size(), 1u);
+  EXPECT_EQ(intent.goals[0], 2 + 0);
+}
+
+// A flying departure is worth the reference model's progress when it can
+// tell; an arrival keeps its cost-map value and arrival paths.
+TEST(MctsPlanner, AFlyingDepartureIsWorthItsProgress) {
+  CountingValue value;
+  RecordingReference reference(0.3);
+  UniformIntent intent;
+  sorts::PlannerConfig c;
+  c.max_iterations = 200;
+  sorts::MctsPlanner planner(c, L(), A(), value, reference, intent);
+  planner.plan(single(departing_ego_26("W")));
+  const sorts::SearchTree& t = planner.tree();
+  for (int i = 0; i < t.size(); ++i) {
+    if (t.states(i)[0].status == sorts::AgentStatus::kFlying) EXPECT_FLOAT_EQ(t.values(i)[0], 0.3f) << "node " << i;
+  }
+  EXPECT_EQ(value.calls, 0);
+  EXPECT_EQ(intent.goals, std::vector<int>{2 + 6});  // W
+  reference.kinds.clear();
+  planner.plan(single(entry_ego()));
+  EXPECT_GT(value.calls, 0);
+  ASSERT_FALSE(reference.kinds.empty());
+  for (sorts::PathKind kind : reference.kinds) EXPECT_EQ(kind, sorts::PathKind::kArrival);
+  EXPECT_EQ(intent.goals, std::vector<int>{0});
+}
+
+// Another tree aircraft that departs (nobody knows where to: exit -1) is gone
+// once it crosses the ring, whatever the sector: it stops moving.
+TEST(MctsPlanner, AnotherTreeAircraftThatDepartsIsGone) {
+  Models m;
+  UniformIntent intent;
+  sorts::PlannerConfig c;
+  c.max_iterations = 600;
+  c.tree_agents = sorts::TreeAgentsRule::kAll;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, intent);
+  sorts::Situation s = single(entry_ego());
+  sorts::AgentInput other = fixtures::straight_agent(2, {A().reference_point.x(), -9500.0, A().field_elevation + 450.0},
+                                                     -u::kPi / 2, u::knots(100), 1, false);
+  other.task = sorts::Task::kDeparture;  // exit_direction stays -1
+  s.agents.push_back(other);
+  // Its reference: straight on, out across the ring.
+  m.reference.set_agent_path(2, {other.pose.position, other.pose.position + Eigen::Vector3d(0.0, -5000.0, 0.0)});
+  planner.plan(s);
+  ASSERT_EQ(planner.tree_agents().size(), 2u);
+  EXPECT_EQ(intent.goals, (std::vector<int>{0, -1}));
+  const sorts::SearchTree& t = planner.tree();
+  int gone = 0;
+  for (int i = 1; i < t.size(); ++i) {
+    const sorts::AgentNodeState& st = t.states(i)[1];
+    EXPECT_NE(st.status, sorts::AgentStatus::kLeftBoundary) << "node " << i;  // any sector will do
+    if (st.status != sorts::AgentStatus::kReachedGoal) continue;
+    ++gone;
+    EXPECT_FLOAT_EQ(t.values(i)[1], static_cast<float>(c.goal_value));
+    EXPECT_NEAR((st.position.head<2>() - A().reference_point).norm(), A().departure.exit_radius, 60.0);
+    if (t.node(i).kind == sorts::NodeKind::kOpen) EXPECT_EQ(t.node(i).mover, 0);  // only the ego moves on
+  }
+  EXPECT_GT(gone, 0);
+  int movers1 = 0, flying1 = 0;
+  for (int i = 1; i < t.size(); ++i) { if (t.node(i).mover == 1) ++movers1; if (t.states(i)[1].steps > 0) ++flying1; }
+}
+
+// Departures land nowhere: they are neither ahead of nor behind anyone.
+TEST(LandingSequence, DeparturesAreNotInIt) {
+  std::vector<sorts::ReferencePath> circuits;
+  for (int r = 0; r < 2; ++r) circuits.push_back(sorts::pattern_circuit(A(), r));
+  sorts::Situation s;
+  s.agents.push_back(on_final_08(1, 3000.0, true));
+  // Climbing out over 08's threshold: nearer to "touchdown" than anyone, were it in the sequence.
+  sorts::AgentInput dep = fixtures::straight_agent(2, {-200, 0, A().field_elevation + 80}, u::kPi, 40.0, 1, false);
+  dep.task = sorts::Task::kDeparture;
+  s.agents.push_back(dep);
+  const sorts::LandingSequence q = sorts::landing_sequence(s, A(), circuits);
+  EXPECT_FALSE(std::isnan(q.to_go[0]));
+  EXPECT_TRUE(std::isnan(q.to_go[1]));
+  EXPECT_TRUE(std::isnan(q.expected_at[1]));
+  EXPECT_FALSE(q.ahead(1, 0) || q.ahead(0, 1));
+}
+
+// Closed loop, departing runway 26 towards W (ahead): guided by its departure
+// path (the real PathReferenceModel on hand-built paths, the analytic
+// stand-in intent), it climbs out and leaves through the W sector above
+// pattern altitude.
+TEST(MctsPlanner, ClosedLoopDepartureLeavesAheadThroughItsSector) {
+  const sorts::ReferencePathSet paths = departure_paths();
+  sorts::PathReferenceModel reference(paths, A());
+  sorts::AgentInput ego = departing_ego_26("W");
+  reference.set_agent_path(ego.id, paths.index(sorts::PathKind::kDeparture, ego.goal_runway, ego.exit_direction));
+  Models m;
+  CountingValue value;
+  sorts::PlannerConfig c;
+  c.max_iterations = 300;
+  sorts::MctsPlanner planner(c, L(), A(), value, reference, m.intent);
+  const DepartureFlight f = fly_departure(planner, single(ego), 40);
+  EXPECT_EQ(f.crossing, sorts::DepartureCrossing::kExit)
+      << "crossing " << static_cast<int>(f.crossing) << " at " << f.at.transpose() << " after " << f.decisions
+      << " decisions; flew:\n" << f.flown;
+  EXPECT_GE(f.at.z() - A().field_elevation, A().departure.min_height);
+  // 9.3 km straight ahead at 80-120 kt: 13-23 decisions of 10 s; no detours.
+  EXPECT_LE(f.decisions, 25) << f.flown;
+  EXPECT_EQ(value.calls, 0);
+}
+
+// And towards E, behind the runway: it must turn back (its path turns left
+// into the pattern side and runs east) and leave through the E sector.
+TEST(MctsPlanner, ClosedLoopDepartureTurnsBackForAnExitBehind) {
+  const sorts::ReferencePathSet paths = departure_paths();
+  sorts::PathReferenceModel reference(paths, A());
+  sorts::AgentInput ego = departing_ego_26("E");
+  reference.set_agent_path(ego.id, paths.index(sorts::PathKind::kDeparture, ego.goal_runway, ego.exit_direction));
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 300;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, reference, m.intent);
+  const DepartureFlight f = fly_departure(planner, single(ego), 60);
+  EXPECT_EQ(f.crossing, sorts::DepartureCrossing::kExit)
+      << "crossing " << static_cast<int>(f.crossing) << " at " << f.at.transpose() << " after " << f.decisions
+      << " decisions; flew:\n" << f.flown;
+  const Eigen::Vector2d r = f.at.head<2>() - A().reference_point;
+  EXPECT_LE(std::abs(std::atan2(r.y(), r.x())), A().departure.sector_half_width);
+  EXPECT_GE(f.at.z() - A().field_elevation, A().departure.min_height);
+  // It turned back on the pattern side (south of 26), soon: not far west of
+  // its path's turn (3 km out), and out in about 3 km of climb-out and turn
+  // plus 11 km east at 80-120 kt (at most ~40 decisions).
+  EXPECT_LT(f.min_xyz.y(), -1000.0) << f.flown;
+  EXPECT_GT(f.min_xyz.x(), -4500.0) << f.flown;
+  EXPECT_LE(f.decisions, 45) << f.flown;
 }

@@ -11,7 +11,10 @@ occupancy time after the one before, with no runway conflict) or "decided"
 autonomous ones; with "landed" or "sequenced" they must land too, keep
 separation and have their disturbance against flying alone in humans.csv,
 and "sequenced" orders all landings); ~runway: the runway every aircraft's
-row must name (the runway in use); ~timeout: wall seconds to wait."""
+row must name (the runway in use); ~departures: how many aircraft of each
+episode depart (their rows say task departure; "landed" means they left
+through their exit sector, after a take-off roll that began only when the
+runway was clear); ~timeout: wall seconds to wait."""
 import csv
 import json
 import math
@@ -33,6 +36,7 @@ class SelfPlay(unittest.TestCase):
         agents = int(rospy.get_param("~agents"))
         runway = str(rospy.get_param("~runway", ""))   # every aircraft lands on this runway ("" : not checked)
         humans = int(rospy.get_param("~humans", 0))
+        departures = int(rospy.get_param("~departures", 0))
         deadline = time.monotonic() + float(rospy.get_param("~timeout", 600.0))
         metrics_path = os.path.join(out, "metrics.json")
         while time.monotonic() < deadline and not rospy.is_shutdown():
@@ -47,7 +51,10 @@ class SelfPlay(unittest.TestCase):
         self.assertEqual(len(rows), episodes * agents, "every aircraft of every episode has a row")
         self.assertEqual(sorted({r["aircraft"] for r in rows}), [str(i) for i in range(agents)])
         for r in rows:
-            self.assertIn(r["outcome"], ("success", "loss_of_separation", "runway_conflict", "timeout", "off_track"))
+            self.assertIn(r["outcome"], ("success", "loss_of_separation", "runway_conflict", "timeout", "off_track",
+                                         "wrong_exit"))
+            if r["task"] == "departure" and expect in ("landed", "sequenced"):
+                self.assertIn("left towards %s" % r["exit"], r["detail"], r)
             if runway:
                 self.assertEqual(r["runway"], runway, r)
             if expect in ("landed", "sequenced"):
@@ -55,6 +62,9 @@ class SelfPlay(unittest.TestCase):
                 self.assertTrue(r["closest_approach_m"] == "" or float(r["closest_approach_m"]) >= 500.0, r)
             elif min_closest > 0.0:
                 self.assertTrue(r["closest_approach_m"] == "" or float(r["closest_approach_m"]) >= min_closest, r)
+        for e in range(episodes):
+            self.assertEqual(sum(r["task"] == "departure" for r in rows if int(r["episode"]) == e), departures,
+                             "episode %d: %d departures" % (e, departures))
         pilots = []
         if humans:
             with open(os.path.join(out, "humans.csv"), newline="") as f:
@@ -73,7 +83,8 @@ class SelfPlay(unittest.TestCase):
         if expect == "sequenced":
             occupancy = float(rospy.get_param("/airport/runway_use/occupancy_s"))
             for e in range(episodes):
-                landings = sorted(float(r["time_s"]) for r in rows + pilots if int(r["episode"]) == e)
+                landings = sorted(float(r["time_s"]) for r in rows + pilots
+                                  if int(r["episode"]) == e and r.get("task", "arrival") == "arrival")
                 gaps = [b - a for a, b in zip(landings, landings[1:])]
                 self.assertTrue(all(g >= occupancy for g in gaps),
                                 "episode %d: landings at %s s, closer than the %.0f s the runway stays occupied"

@@ -1,7 +1,8 @@
 """Self-play episodes without ROS: scenarios (random or from YAML) and the
 judge that decides each aircraft's outcome from the traffic pictures.
 
-Outcomes (the paper's protocol, with a stabilised-approach landing): an
+Outcomes (the paper's protocol, with a stabilised-approach landing, and
+departures): an
 autonomous aircraft succeeds when it lands on its runway by the definition
 the planner uses (``sorts.maps.landing``: across the threshold after an
 unbroken established final of at least 1/4 statute mile) while no other
@@ -19,7 +20,14 @@ occupies the runway and counts for everybody's separation. Human aircraft
 (a person, or the reactive pilot model) are judged by the same rules, so
 that they too land, roll out and keep the runway occupied; their rows are
 apart (``human_rows``). Scripted aircraft are traffic: they are not judged,
-but they can cause a loss of separation.
+but they can cause a loss of separation. A departure (task departure)
+succeeds when it crosses the 10 km exit ring outward through its exit's
+sector above the departure height (``sorts.maps.departure``, the planner's
+terminal test) and then leaves the simulator; crossing it elsewhere or lower
+is ``wrong_exit``. Until it starts its roll (``SimulatorClient``: once ready
+and the runway is clear) it is not in the pictures; on its roll it is
+``on_runway`` traffic like a landed aircraft, so an arrival that lands then
+is a runway conflict.
 """
 
 import dataclasses
@@ -31,11 +39,34 @@ import numpy as np
 import yaml
 
 from sorts.experiments import metrics
-from sorts.maps import landing
+from sorts.intent import goals
+from sorts.maps import departure, landing
 
 AUTONOMOUS, SCRIPTED, HUMAN = 0, 1, 2
 ROLES = {"autonomous": AUTONOMOUS, "scripted": SCRIPTED, "human": HUMAN}
+ARRIVAL, DEPARTURE = "arrival", "departure"
+TASKS = (ARRIVAL, DEPARTURE)
 KT = 1852.0 / 3600.0
+# Random scenarios' departures are ready to roll at a uniform time in this
+# window [s]: the arrivals spawned 10 km out reach the pattern after 3-5
+# minutes, so departures meet them on the upwind, the crosswind and the exits.
+DEPARTURE_READY_S = (60.0, 420.0)
+# A departure may not start its roll while an aircraft is on short final:
+# flying within this far [m] before the threshold of the runway (or past
+# it, over the runway), within SHORT_FINAL_CROSS_M of the extended
+# centreline, below pattern altitude and heading within SHORT_FINAL_COURSE_DEG
+# of the landing direction. 1 NM: what pilots call short final (the last
+# 30-60 s of the approach), wider than the landing funnel so that an
+# aircraft turning onto final counts too.
+SHORT_FINAL_M = 1852.0
+SHORT_FINAL_CROSS_M = 300.0
+SHORT_FINAL_COURSE_DEG = 45.0
+# ... nor while a flying aircraft is within this far [m] of the runway: the
+# judge's separation d (500 m) is horizontal, so one that close (a departure
+# just airborne ahead or climbing out towards us off the reciprocal, traffic
+# low over the field) could lose it during the half minute of the roll, in
+# which the departure cannot give way. 2 d.
+TAKEOFF_CLEAR_M = 1000.0
 
 
 @dataclasses.dataclass
@@ -50,6 +81,13 @@ class AircraftSpec:
     script_file: str = ""
     script_aircraft_id: int = 0
     pilot_seed: int = None               # human aircraft flown by the pilot model: its pilot (None: the run's)
+    task: str = "arrival"                # arrival | departure (autonomous aircraft only)
+    exit: str = ""                       # departures: the compass direction it leaves towards
+    ready_s: float = 0.0                 # departures: earliest sim time it may start its take-off roll
+
+    @property
+    def departing(self):
+        return self.task == DEPARTURE
 
 
 @dataclasses.dataclass
@@ -64,6 +102,9 @@ class Scenario:
 
     def humans(self):
         return [a for a in self.aircraft if a.role == HUMAN]
+
+    def departures(self):
+        return [a for a in self.aircraft if a.departing]
 
     def judged(self):
         """The aircraft whose outcome is judged: autonomous and human ones."""
@@ -85,7 +126,7 @@ def sector_name(airport, bearing):
 
 def random_scenario(airport, agents, seed, runway="26", compass=False, min_separation_deg=30.0,
                     entry_altitude_agl=None, airspeed=80 * KT, name=None, humans=0, wind=(0.0, 0.0, 0.0),
-                    gust_std=0.0):
+                    gust_std=0.0, departures=0.0):
     """M autonomous aircraft on the spawn ring at distinct random bearings
     (or distinct compass directions), at pattern-entry altitude, heading for
     the airport, all landing on the runway in use via the reference path of
@@ -95,7 +136,13 @@ def random_scenario(airport, agents, seed, runway="26", compass=False, min_separ
     them. The runway in use is the airport's for the steady `wind` [m/s, map]
     (the one most nearly into it), `runway` (the calm-wind runway) in calm
     air; the wind changes nothing else, so a seed's aircraft are the same in
-    any wind."""
+    any wind.
+
+    `departures` (a share in [0, 1]): round(departures * agents) of the
+    autonomous aircraft, the highest ids, depart instead: from the runway in
+    use towards a random compass exit, ready to roll at a random time in
+    DEPARTURE_READY_S. Their draws come from a stream of their own, so the
+    arriving aircraft of a seed are the same with and without departures."""
     calm = airport.runway_index(runway)
     if calm < 0:
         raise ValueError("unknown runway %r (airport has %s)" % (runway, [r.name for r in airport.runways]))
@@ -107,6 +154,8 @@ def random_scenario(airport, agents, seed, runway="26", compass=False, min_separ
         raise ValueError("need at least one aircraft")
     if humans < 0:
         raise ValueError("humans must be >= 0, got %d" % humans)
+    if not (math.isfinite(departures) and 0.0 <= departures <= 1.0):
+        raise ValueError("departures is a share of the aircraft in [0, 1], not %r" % departures)
     rng = np.random.default_rng(seed)
     total = agents + humans
     if compass:
@@ -133,6 +182,16 @@ def random_scenario(airport, agents, seed, runway="26", compass=False, min_separ
         inbound = math.atan2(airport.reference_point[1] - p[1], airport.reference_point[0] - p[0])
         aircraft.append(AircraftSpec(i, AUTONOMOUS if i < agents else HUMAN, (float(p[0]), float(p[1]), z), inbound,
                                      airspeed, runway, sector_name(airport, b)))
+    n_departing = int(round(departures * agents))
+    if n_departing:
+        drawn = np.random.default_rng([seed, 7])
+        rwy = airport.runways[airport.runway_index(runway)]
+        for spec in aircraft[agents - n_departing:agents]:
+            exit_ = airport.entry_directions[int(drawn.integers(len(airport.entry_directions)))].name
+            ready = float(drawn.uniform(*DEPARTURE_READY_S))
+            spec.position = (float(rwy.threshold[0]), float(rwy.threshold[1]), float(airport.field_elevation))
+            spec.heading, spec.entry = float(rwy.landing_heading), ""
+            spec.task, spec.exit, spec.ready_s = DEPARTURE, exit_, round(ready, 1)
     return Scenario(name or "random_%d" % seed, aircraft, wind, float(gust_std))
 
 
@@ -148,8 +207,12 @@ def _resolve(path_text):
 def load_scenario(path):
     """A scenario YAML: {name, wind: [x, y, z] (m/s, map), gust_kt, aircraft: [{id, role, position,
     heading_deg, airspeed_kt, runway, entry, script_file, script_aircraft_id,
-    pilot_seed}]} (pilot_seed: which pilot the pilot model flies a human
-    aircraft with; default: one per run seed, the same in every episode).
+    pilot_seed, task, exit, ready_s}]} (pilot_seed: which pilot the pilot model flies a human
+    aircraft with; default: one per run seed, the same in every episode;
+    task: arrival (default) or departure: an autonomous aircraft that rolls
+    from `runway`'s threshold once it is ready (ready_s, default 0) and the
+    runway is clear, and leaves towards `exit` (N, NE, ... NW); its
+    position and heading are not used).
     Autonomous aircraft ids must be 0 .. M-1 (the planners' ids);
     `$(find sorts)` in a script_file means the package folder."""
     with open(path) as f:
@@ -169,13 +232,28 @@ def load_scenario(path):
                                     float(a.get("airspeed_kt", 80.0)) * KT, str(a.get("runway", "26")),
                                     str(a.get("entry", "E")), _resolve(str(a.get("script_file", ""))),
                                     int(a.get("script_aircraft_id", a["id"])),
-                                    None if a.get("pilot_seed") is None else int(a["pilot_seed"])))
+                                    None if a.get("pilot_seed") is None else int(a["pilot_seed"]),
+                                    str(a.get("task", ARRIVAL)), str(a.get("exit", "")),
+                                    float(a.get("ready_s", 0.0))))
         except KeyError as e:
             raise ValueError("%s: missing or unknown %s" % (where, e)) from None
         except (TypeError, ValueError) as e:
             raise ValueError("%s: %s" % (where, e)) from None
         if role in (AUTONOMOUS, HUMAN) and len(out[-1].position) != 3:
             raise ValueError("%s: position must be [x, y, z]" % where)
+        spec = out[-1]
+        if spec.task not in TASKS:
+            raise ValueError("%s: task must be one of %s, not %r" % (where, "/".join(TASKS), spec.task))
+        if spec.departing:
+            if role != AUTONOMOUS:
+                raise ValueError("%s: only autonomous aircraft depart (the pilot model and scripts arrive)" % where)
+            if spec.exit not in goals.DIRECTIONS:
+                raise ValueError("%s: a departure needs an exit, one of %s, not %r"
+                                 % (where, "/".join(goals.DIRECTIONS), spec.exit))
+            if not (math.isfinite(spec.ready_s) and spec.ready_s >= 0.0):
+                raise ValueError("%s: ready_s must be >= 0, not %r" % (where, spec.ready_s))
+        elif spec.exit or "ready_s" in a:
+            raise ValueError("%s: exit and ready_s are for departures (task: departure)" % where)
     ids = [a.id for a in out]
     if len(set(ids)) != len(ids):
         raise ValueError("%s: duplicate aircraft ids %s" % (path, ids))
@@ -217,6 +295,14 @@ class EpisodeJudge:
             if r < 0:
                 raise ValueError("aircraft %d: unknown runway %r" % (ident, self.specs[ident].runway))
         self.approach = {ident: landing.ApproachProgress() for ident in self.runway}
+        # Departures: their exit's index, and where each was at the last picture (the ring crossing).
+        self.exit = {}
+        for a in scenario.judged():
+            if a.departing:
+                self.exit[a.id] = next((k for k, e in enumerate(airport.entry_directions) if e.name == a.exit), -1)
+                if self.exit[a.id] < 0:
+                    raise ValueError("aircraft %d: unknown exit %r" % (a.id, a.exit))
+        self.last_position = {}
         self.previous = {}         # id -> (t, x, y) at the last picture
         self.outcome = {}          # id -> (outcome, time, detail)
         self.tracks = {}           # id -> list of (t, x, y, z) while it flies (to its landing)
@@ -259,7 +345,7 @@ class EpisodeJudge:
                 self.outcome[ident] = (outcome, t, detail)
                 decided.append((ident, outcome, detail))
 
-        landed, outside = set(), set()
+        landed, outside, departed = set(), set(), {}
         for s in present:
             ident = s["id"]
             if ident not in self.runway:
@@ -268,8 +354,16 @@ class EpisodeJudge:
             if not all(math.isfinite(v) for v in (x, y, z, s["heading"])):
                 decide(ident, "off_track", "non-finite state")
                 continue
-            if landing.advance_approach(self.airport, self.runway[ident], self.approach[ident], x, y, z,
-                                        _course(s), float(s.get("vertical_rate", 0.0))):
+            if ident in self.exit:
+                before, self.last_position[ident] = self.last_position.get(ident), (x, y, z)
+                code = departure.NONE if before is None else departure.crossing(self.airport, self.exit[ident],
+                                                                                before, (x, y, z))
+                if code != departure.NONE:
+                    departed[ident] = code
+                elif self.airport.outside_boundary(x, y, z):
+                    outside.add(ident)
+            elif landing.advance_approach(self.airport, self.runway[ident], self.approach[ident], x, y, z,
+                                          _course(s), float(s.get("vertical_rate", 0.0))):
                 landed.add(ident)
             elif self.airport.outside_boundary(x, y, z):
                 outside.add(ident)
@@ -313,11 +407,16 @@ class EpisodeJudge:
                 # The runway is occupied from now on, for anyone landing in this same picture too.
                 x, y = (float(v) for v in next(s for s in present if s["id"] == ident)["position"][:2])
                 occupants.append((ident, x, y))
+        for ident, code in sorted(departed.items()):
+            where = self.last_position[ident]
+            decide(ident, "success" if code == departure.EXIT else "wrong_exit",
+                   departure.describe(self.airport, self.exit[ident], code, where))
         for ident in sorted(outside):
             decide(ident, "off_track", "left the %.0f km boundary" % (self.airport.boundary_radius / 1000))
         if t - self.start_time >= self.max_time:
             for ident in self.runway:
-                decide(ident, "timeout", "%.0f s without landing" % (t - self.start_time))
+                decide(ident, "timeout", "%.0f s without %s" % (
+                    t - self.start_time, "leaving" if ident in self.exit else "landing"))
         return decided
 
     def fail(self, t, ident, outcome, detail):
@@ -349,6 +448,7 @@ class EpisodeJudge:
         for ident in sorted(a.id for a in self.scenario.autonomous()):
             outcome, t_end, detail = self.outcome.get(ident, ("timeout", None, "episode stopped"))
             row = {"aircraft": ident, "runway": self.specs[ident].runway, "entry": self.specs[ident].entry,
+                   "task": self.specs[ident].task, "exit": self.specs[ident].exit,
                    "outcome": outcome, "detail": detail,
                    "time_s": (t_end - self.start_time) if t_end is not None and self.start_time is not None else None,
                    "steps": self.steps.get(ident, 0),

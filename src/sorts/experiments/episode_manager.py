@@ -2,7 +2,8 @@
 
 For each episode it builds the scenario (random from the seed and the
 episode index, or a scenario YAML), tells each planner its goal (rosparams
-<planner_ns>/runway and <planner_ns>/entry, with planner_ns =
+<planner_ns>/runway, <planner_ns>/entry, <planner_ns>/task (arrival |
+departure) and <planner_ns>/exit (a departure's exit direction), with planner_ns =
 ~planner_namespace % aircraft id, default /planner_<id>/sorts_planner, which
 the planner node re-reads at every decision), flies it in the simulator
 (``sim_episode.SimulatorClient``: reset, spawn, release, judge every
@@ -51,6 +52,16 @@ class EpisodeManager:
         self.scenario_file = self.from_launch_dir(str(p("~scenario", "")))
         self.runway = str(p("~runway", "26"))   # the calm-wind runway of random scenarios
         self.wind, self.gust_std, self.random_wind = self.wind_args(p)
+        # Share of the autonomous aircraft that depart (self_play departures:=F).
+        try:
+            self.departures = float(p("~departures", 0.0))
+        except (TypeError, ValueError):
+            raise ValueError("~departures must be a number in [0, 1]") from None
+        if not (math.isfinite(self.departures) and 0.0 <= self.departures <= 1.0):
+            raise ValueError("~departures is the share of aircraft that depart, in [0, 1], not %r" % self.departures)
+        if self.scenario_file and self.departures:
+            raise ValueError("scenario %s says which aircraft depart (task: departure); departures:= is for random "
+                             "scenarios" % self.scenario_file)
         # Planners see the others through the ADS-B layer (self_play adsb:=true); its noise is part of the run.
         self.adsb = None
         if bool(p("~adsb", False)):
@@ -84,7 +95,7 @@ class EpisodeManager:
                   "planner_config": self.planner_config_name(str(p("~planner_config", ""))),
                   "wind_kt": self.wind_kt, "wind_from_deg": self.wind_from_deg, "gust_kt": self.gust_kt,
                   "random_wind": self.random_wind.as_dict() if self.random_wind else False,
-                  "adsb": self.adsb.as_dict() if self.adsb else False}
+                  "adsb": self.adsb.as_dict() if self.adsb else False, "departures": self.departures}
         self.store = results.ResultStore(self.out, config)
 
         self.sim = sim_episode.SimulatorClient(bool(p("~wait_for_intent", False)),
@@ -142,14 +153,15 @@ class EpisodeManager:
         seed = episode.episode_seed(self.seed, index)
         steady, gust = self.random_wind.draw(seed) if self.random_wind else (self.wind, self.gust_std)
         sc = episode.random_scenario(self.airport, self.agents, seed, runway=self.runway, compass=self.compass,
-                                     humans=self.humans, wind=steady, gust_std=gust)
+                                     humans=self.humans, wind=steady, gust_std=gust, departures=self.departures)
         if self.random_wind:   # the scenario column says which wind each episode drew
             sc.name += " wind %s rwy %s" % (wind.describe(steady, gust).replace(" ", "_"),
                                             sc.aircraft[0].runway)
         return sc
 
     def reference(self, spec):
-        path = reference_paths.lookup(self.paths, self.airport, "arrival", spec.runway, spec.entry)
+        path = (reference_paths.lookup(self.paths, self.airport, "departure", spec.runway, spec.exit) if spec.departing
+                else reference_paths.lookup(self.paths, self.airport, "arrival", spec.runway, spec.entry))
         return None if path is None else np.asarray(path.points).T
 
     def run_episode(self, index):
@@ -158,6 +170,8 @@ class EpisodeManager:
             ns = self.planner_ns % spec.id
             rospy.set_param(ns + "/runway", spec.runway)
             rospy.set_param(ns + "/entry", spec.entry)
+            rospy.set_param(ns + "/task", spec.task)
+            rospy.set_param(ns + "/exit", spec.exit)
         for spec in sc.humans():
             rospy.set_param("%s/aircraft_%d" % (self.pilot_ns, spec.id), {
                 "runway": spec.runway, "profile": self.human_profile, "seed": self.pilot_seed(spec, index)})

@@ -175,12 +175,21 @@ def aggregate(rows):
     n = len(rows)
     out = {"aircraft": n}
     names = {"success": "success_rate", "loss_of_separation": "los_rate", "runway_conflict": "runway_conflict_rate",
-             "timeout": "timeout_rate", "off_track": "offtrack_rate", "planner_failed": "planner_failed_rate"}
+             "timeout": "timeout_rate", "off_track": "offtrack_rate", "planner_failed": "planner_failed_rate",
+             "wrong_exit": "wrong_exit_rate"}
     for outcome, key in names.items():
         k = sum(1 for r in rows if r["outcome"] == outcome)
         lo, hi = wilson_interval(k, n)
         out[key] = {"value": k / n if n else None, "ci95": [lo, hi], "count": k}
-    ok = [r for r in rows if r["outcome"] == "success"]
+    # Departures (task "departure"; rows without a task are arrivals): how
+    # many left through their exit sector, of all departures.
+    departing = [r for r in rows if r.get("task") == "departure"]
+    k = sum(1 for r in departing if r["outcome"] == "success")
+    lo, hi = wilson_interval(k, len(departing))
+    out["departing_aircraft"] = len(departing)   # not "departures": the config key (the share) of metrics.json
+    out["departure_success_rate"] = {"value": k / len(departing) if departing else None, "ci95": [lo, hi],
+                                     "count": k}
+    ok = [r for r in rows if r["outcome"] == "success" and r.get("task", "arrival") != "departure"]
     for key, field, source in (("reference_error_km", "reference_error_km", ok),
                                ("reference_error_aligned_km", "reference_error_aligned_km", ok),
                                ("closest_approach_m", "closest_approach_m", rows),

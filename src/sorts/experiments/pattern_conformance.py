@@ -360,7 +360,8 @@ def summarise(airport, folder, real=None, per_aircraft=False):
     with open(rows_path, newline="") as f:
         for row in csv.DictReader(f):
             key = (int(row["episode"]), int(row["aircraft"]))
-            if row["outcome"] != "success" or key not in tracks or row["runway"] not in runways:
+            if (row["outcome"] != "success" or (row.get("task") or "arrival") != "arrival" or key not in tracks
+                    or row["runway"] not in runways):
                 continue
             r = runways[row["runway"]]
             arrival = real.get((row["entry"], r)) if real else None

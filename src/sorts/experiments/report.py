@@ -24,8 +24,9 @@ CALM = "calm, true state"
 
 
 def condition(m):
-    """The operating condition of a run, from its config (#16): its wind and
-    whether the planners saw traffic through ADS-B; CALM for the default."""
+    """The operating condition of a run, from its config (#16): its wind, its
+    share of departures and whether the planners saw traffic through ADS-B;
+    CALM for the default."""
     parts = []
     if m.get("random_wind"):
         parts.append("random wind")
@@ -33,6 +34,8 @@ def condition(m):
         gust = m.get("gust_kt") or 0.0
         parts.append("wind %03.0f/%.0f%s" % (m.get("wind_from_deg") or 0.0, m.get("wind_kt") or 0.0,
                                              " gusts %.0f" % gust if gust else ""))
+    if m.get("departures"):
+        parts.append("%.0f %% depart" % (100.0 * m["departures"]))
     adsb = m.get("adsb")
     if adsb:
         parts.append("ADS-B %.0f m, %.0f %% lost" % (adsb.get("horizontal_sigma_m", 0.0),
@@ -144,6 +147,11 @@ def notes(results, reference=None, real_dir=None):
                                              "; their row is each real arrival judged like the landings "
                                              "(tracks that end before the threshold continued to it)"))
     for m in results:
+        if m.get("departing_aircraft"):
+            dep, wrong = m["departure_success_rate"], (m.get("wrong_exit_rate") or {}).get("count", 0)
+            out.append("%s: departures left through their exit sector in %s %% (%d of %d; %d wrong exit); success "
+                       "and the other rates count arrivals and departures together, the landing columns arrivals "
+                       "only." % (m["_dir"], _pct(dep), dep["count"], m["departing_aircraft"], wrong))
         failed = (m.get("planner_failed_rate") or {}).get("count", 0)
         if failed:
             out.append("%s: %d aircraft planner_failed (the node flying it died or stopped answering; counted in "

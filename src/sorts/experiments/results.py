@@ -21,7 +21,9 @@ from sorts.experiments import metrics
 
 COLUMNS = ["episode", "seed", "scenario", "planner", "agents", "aircraft", "runway", "entry", "outcome", "detail",
            "time_s", "steps", "closest_approach_m", "time_below_d_s", "reference_error_km",
-           "reference_error_aligned_km", "decision_ms_median", "decision_ms_p95", "intent_fallbacks"]
+           "reference_error_aligned_km", "decision_ms_median", "decision_ms_p95", "intent_fallbacks", "task", "exit"]
+# Columns added since the first version, with what an older file meant by them.
+ADDED_COLUMNS = {"task": "arrival", "exit": ""}
 NUMERIC = {"time_s", "closest_approach_m", "time_below_d_s", "reference_error_km", "reference_error_aligned_km",
            "decision_ms_median", "decision_ms_p95"}
 INTEGER = {"episode", "seed", "agents", "aircraft", "steps", "intent_fallbacks"}
@@ -39,7 +41,7 @@ CONFIG_KEYS = {"agents": None, "planner": None, "seed": None, "scenario": None, 
                "runway": None, "compass": None, "max_episode_s": None, "budget": None, "separation_margin_m": None,
                "humans": 0, "human_profile": "average", "decision_period_s": 10.0,
                "planner_config": "", "wind_kt": 0.0, "wind_from_deg": 0.0, "gust_kt": 0.0, "random_wind": False,
-               "adsb": False}
+               "adsb": False, "departures": 0.0}
 
 
 def read_rows(path, columns, numeric, integer):
@@ -47,6 +49,13 @@ def read_rows(path, columns, numeric, integer):
     another version or a mangled row is an error naming the file (and row)."""
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
+        older = [c for c in columns if c not in ADDED_COLUMNS] if columns is COLUMNS else None
+        if older is not None and reader.fieldnames == older:   # written before departures: all arrivals
+            try:
+                return [dict(_parse(_whole(r, len(older)), numeric, integer), **ADDED_COLUMNS) for r in reader]
+            except ValueError as e:
+                raise ValueError("%s, row %d: %s (an edited or truncated results file; use another out folder "
+                                 "or mend the row)" % (path, reader.line_num, e)) from None
         if reader.fieldnames != columns:
             raise ValueError("%s: columns %s are not this version's %s; use another out folder"
                              % (path, reader.fieldnames, columns))
@@ -93,12 +102,29 @@ class ResultStore:
         if os.path.isfile(self.csv_path):
             self.rows = read_rows(self.csv_path, COLUMNS, NUMERIC, INTEGER)
             self._check_config()
+            self._upgrade_csv()
         else:
             with open(self.csv_path, "w", newline="") as f:
                 csv.DictWriter(f, COLUMNS).writeheader()
         self._load_humans()
         with open(os.path.join(folder, "config.json"), "w") as f:
             json.dump(config, f, indent=2, sort_keys=True)
+
+    def _upgrade_csv(self):
+        """An episodes.csv of a version before ADDED_COLUMNS is rewritten with
+        them (atomically), so that the rows a resumed run appends fit it."""
+        with open(self.csv_path, newline="") as f:
+            header = next(csv.reader(f), None)
+        if header == COLUMNS:
+            return
+        tmp = self.csv_path + ".tmp"
+        with open(tmp, "w", newline="") as f:
+            writer = csv.DictWriter(f, COLUMNS)
+            writer.writeheader()
+            writer.writerows(_csv_row(r, COLUMNS) for r in self.rows)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, self.csv_path)
 
     def _check_config(self):
         """A resumed run must use the same arguments, or its numbers would mix."""

@@ -4,9 +4,11 @@ manager (self-play) and the user-study session (sorts.study) share.
 ``SimulatorClient.fly(scenario, seed, judge, log_path)`` resets the
 simulator with the scenario's wind and time held at 0, spawns the aircraft,
 releases the clock, feeds every traffic picture to the judge (an
-``episode.EpisodeJudge``), hands aircraft that landed to the simulator's
+``episode.EpisodeJudge``), starts each departure's take-off roll once it is
+ready and the runway is clear (nobody on it or on short final: ``take_off``),
+hands aircraft that landed to the simulator's
 roll-out (/flight_sim/land: they stay traffic on the runway until they turn
-off), removes aircraft that failed, confirms each picture on
+off), removes aircraft that failed and departures that left, confirms each picture on
 /flight_sim/judged (in lockstep with ~wait_for_judge the simulator waits for
 that, so removals take effect at a defined picture), and freezes the
 simulator again once all are decided. Meanwhile it writes the LCM event log
@@ -44,6 +46,7 @@ from std_msgs.msg import Time
 from std_srvs.srv import Trigger
 
 from sorts.experiments import episode
+from sorts.maps import departure
 from sorts.msg import AircraftCommand, Event, PlannerDecision, SimStatus, Traffic
 from sorts.srv import LandAircraft, RemoveAircraft, ResetSimulation, SpawnAircraft
 from sorts.viz import event_log
@@ -285,7 +288,16 @@ class SimulatorClient:
         while not self.pictures.empty():  # pictures of the previous episode
             self.pictures.get_nowait()
         self.log = event_log.EventLogWriter(log_path)
+        # Departures are not spawned now: each starts its take-off roll at the
+        # first picture at which it is ready and the runway is clear (take_off).
+        self.waiting = sorted((a for a in sc.aircraft if a.departing), key=lambda a: (a.ready_s, a.id))
+        self.holding = set()
+        for spec in self.waiting:
+            self.event(0.0, "departure", spec.id, "from runway %s towards %s, ready to roll at %.0f s"
+                       % (spec.runway, spec.exit, spec.ready_s))
         for spec in sc.aircraft:
+            if spec.departing:
+                continue
             reply = self.call(self.spawn, id=spec.id, role=spec.role, position=Point(*spec.position),
                               heading=spec.heading, airspeed=spec.airspeed, script_file=spec.script_file,
                               script_aircraft_id=spec.script_aircraft_id, script_time_offset=0.0)
@@ -332,6 +344,7 @@ class SimulatorClient:
             for ident, outcome, detail in decided:
                 self.event(t, outcome, ident, detail)
                 self.leave(ident, outcome, sc)
+            self.take_off(t, states, judge)
             for lt, a, b, d in judge.separation_losses[losses:]:   # flights going on (the user study)
                 self.event(lt, "separation_lost", a, "%.0f m from aircraft %d" % (d, b))
             losses = len(judge.separation_losses)
@@ -371,6 +384,35 @@ class SimulatorClient:
             out += judge.fail(t, ident, "planner_failed", why)
         return out
 
+    def take_off(self, t, states, judge):
+        """At a picture (before the judge confirms it, so before the
+        simulator steps on): the first waiting departure that is ready starts
+        its take-off roll when the runway is clear (sorts.maps.departure:
+        nobody on it, on short final or within TAKEOFF_CLEAR_M of it); one per picture, since the next
+        picture shows it on the runway. Held departures are logged once."""
+        for spec in [a for a in self.waiting if a.ready_s <= t + 1e-6][:1]:
+            if not judge.active(spec.id):      # timed out while holding short
+                self.waiting.remove(spec)
+                continue
+            r = judge.airport.runway_index(spec.runway)
+            clear, why = departure.runway_clear_for_takeoff(
+                judge.airport, r, states, episode.SHORT_FINAL_M, episode.SHORT_FINAL_CROSS_M,
+                episode.SHORT_FINAL_COURSE_DEG, episode.TAKEOFF_CLEAR_M)
+            if not clear:
+                if spec.id not in self.holding:
+                    self.holding.add(spec.id)
+                    self.event(t, "holding_short", spec.id, "holding short of runway %s: %s" % (spec.runway, why))
+                return
+            reply = self.call(self.spawn, id=spec.id, role=spec.role, position=Point(*spec.position),
+                              heading=spec.heading, airspeed=spec.airspeed, script_file="", script_aircraft_id=0,
+                              script_time_offset=0.0, takeoff_runway=spec.runway)
+            if not reply.ok:
+                raise RuntimeError("cannot start the take-off of aircraft %d: %s" % (spec.id, reply.message))
+            self.waiting.remove(spec)
+            self.event(t, "takeoff_roll", spec.id, "rolling on runway %s towards %s%s" % (
+                spec.runway, spec.exit, " after holding %.0f s" % (t - spec.ready_s) if spec.id in self.holding
+                else ""))
+
     def close_log(self):
         if self.log is not None:
             self.log.close()
@@ -379,8 +421,12 @@ class SimulatorClient:
     def leave(self, ident, outcome, sc):
         """A landed aircraft rolls out (it stays traffic on the runway); any
         other decided aircraft leaves the simulator."""
-        if outcome == "success":
-            runway = next(a.runway for a in sc.aircraft if a.id == ident)
+        spec = next((a for a in sc.aircraft if a.id == ident), None)
+        if spec is not None and spec.departing and spec in self.waiting:
+            self.waiting.remove(spec)          # decided before its roll (timeout): it never flies
+            return
+        if outcome == "success" and not (spec is not None and spec.departing):
+            runway = spec.runway
             reply = self.call(self.land, id=ident, runway=runway)
             if reply.ok:
                 return

@@ -183,7 +183,7 @@ class FlightSimNode:
     # ---- spawning ------------------------------------------------------------
     def spawn_from_param(self, spec):
         """Spawn one aircraft from a ~aircraft entry: {id, role, position [m], heading_deg,
-        airspeed_kt, script_file, script_aircraft_id, script_time_offset}."""
+        airspeed_kt, script_file, script_aircraft_id, script_time_offset, takeoff_runway}."""
         role = {"autonomous": simulator.AUTONOMOUS, "scripted": simulator.SCRIPTED,
                 "human": simulator.HUMAN}.get(spec.get("role", "autonomous"))
         try:
@@ -192,26 +192,35 @@ class FlightSimNode:
             self.spawn(int(spec["id"]), role, spec.get("position", [0.0, 0.0, 0.0]),
                        math.radians(float(spec.get("heading_deg", 0.0))), float(spec.get("airspeed_kt", 80.0)) * KT,
                        spec.get("script_file", ""), int(spec.get("script_aircraft_id", spec["id"])),
-                       float(spec.get("script_time_offset", 0.0)))
+                       float(spec.get("script_time_offset", 0.0)), str(spec.get("takeoff_runway", "")))
         except (KeyError, ValueError, OSError) as e:
             rospy.logerr("flight_sim: cannot spawn %s: %s", spec, e)
 
-    def spawn(self, aircraft_id, role, position, heading, airspeed, script_file="", script_id=0, offset=0.0):
+    def spawn(self, aircraft_id, role, position, heading, airspeed, script_file="", script_id=0, offset=0.0,
+              takeoff_runway=""):
         script = load_script(script_file, script_id) if role == simulator.SCRIPTED else None
+        runway = self.airport.runway_index(takeoff_runway) if takeoff_runway else -1
+        if takeoff_runway and runway < 0:
+            raise ValueError("unknown take-off runway %r" % takeoff_runway)
         with self.lock:
-            self.sim.spawn(aircraft_id, role, position, heading, airspeed, script, offset)
+            if takeoff_runway:
+                self.sim.spawn_takeoff(aircraft_id, role, runway)
+            else:
+                self.sim.spawn(aircraft_id, role, position, heading, airspeed, script, offset)
             if role == simulator.AUTONOMOUS or (role == simulator.HUMAN and self.paced_humans):
                 self.misses.setdefault(aircraft_id, 0)
                 self.late.setdefault(aircraft_id, 0)
             if role == simulator.HUMAN and self.paced_humans:
                 self.paced.add(aircraft_id)
-        rospy.loginfo("flight_sim: spawned %s aircraft %d", simulator.ROLE_NAMES[role], aircraft_id)
-        self.event("spawn", aircraft_id, simulator.ROLE_NAMES[role])
+        how = " rolling on runway %s" % takeoff_runway if takeoff_runway else ""
+        rospy.loginfo("flight_sim: spawned %s aircraft %d%s", simulator.ROLE_NAMES[role], aircraft_id, how)
+        self.event("spawn", aircraft_id, simulator.ROLE_NAMES[role] + how)
 
     def on_spawn(self, req):
         try:
             self.spawn(req.id, req.role, [req.position.x, req.position.y, req.position.z], req.heading,
-                       req.airspeed, req.script_file, req.script_aircraft_id, req.script_time_offset)
+                       req.airspeed, req.script_file, req.script_aircraft_id, req.script_time_offset,
+                       req.takeoff_runway)
             return SpawnAircraftResponse(True, "")
         except (ValueError, OSError) as e:
             rospy.logwarn("flight_sim: spawn refused: %s", e)

@@ -12,7 +12,11 @@ Roles (as in sorts/AircraftState):
 Any aircraft that has landed (``land``, called by the episode manager when
 the judge decides a landing) rolls out on the runway kinematically
 (sorts.sim.rollout): it stays in the picture with ``on_runway`` set, takes
-no commands, and leaves when it turns off the runway.
+no commands, and leaves when it turns off the runway. A departure
+(``spawn_takeoff``) is the reverse: it rolls from the threshold and climbs
+kinematically (sorts.sim.takeoff), ``on_runway`` and deaf to commands until
+it is 50 ft over the runway, then the dynamics fly it at the
+best-rate-of-climb set-points until its first command.
 
 Bad commands never raise out of here: they are refused or clamped and the
 reason is returned, so the node can log it and keep running.
@@ -25,6 +29,7 @@ import numpy as np
 
 from sorts.sim import autopilot
 from sorts.sim.rollout import Rollout
+from sorts.sim import takeoff
 from sorts.sim.flight_dynamics import FlightDynamics, FleetState, Wind
 
 AUTONOMOUS, SCRIPTED, HUMAN = 0, 1, 2
@@ -71,7 +76,11 @@ class Aircraft:
     position: np.ndarray = None
     velocity: np.ndarray = None
     primitive_id: int = -1
-    rollout: Rollout = None         # landed: rolling out on the runway (kinematic, index -1)
+    rollout: Rollout = None         # landed: rolling out on the runway (kinematic, index -1), or a
+                                    # takeoff.Takeoff: on its take-off roll (kinematic, index -1)
+
+    def taking_off(self):
+        return isinstance(self.rollout, takeoff.Takeoff)
 
 
 def _finite(*values):
@@ -128,6 +137,33 @@ class Simulator:
         # Until its first command it holds wings level at its spawn speed.
         self.aircraft[aircraft_id] = Aircraft(aircraft_id, role, index, setpoints=(airspeed, 0.0, 0.0))
 
+    def spawn_takeoff(self, aircraft_id, role, runway):
+        """Add a departure that begins its take-off roll on runway index
+        `runway` now; raises ValueError with the reason when it cannot be."""
+        if aircraft_id in self.aircraft:
+            raise ValueError("aircraft %d exists already" % aircraft_id)
+        if aircraft_id < 0:
+            raise ValueError("aircraft id must be >= 0, got %d" % aircraft_id)
+        if role not in (AUTONOMOUS, HUMAN):
+            raise ValueError("only autonomous and human aircraft take off, not %s" % ROLE_NAMES.get(role, role))
+        if not 0 <= runway < len(self.airport.runways):
+            raise ValueError("unknown runway index %d" % runway)
+        roll = takeoff.Takeoff.from_threshold(self.airport, runway, self.time)
+        ac = Aircraft(aircraft_id, role, -1, rollout=roll)
+        ac.position, ac.velocity, _ = roll.state_at(self.time)
+        self.aircraft[aircraft_id] = ac
+
+    def _lift_off(self, ac):
+        """A departure 50 ft over the runway: the dynamics fly it from here,
+        climbing at Vy on runway heading until its first command."""
+        p = self.dynamics.params
+        speed = float(np.clip(takeoff.LIFT_OFF_SPEED_MPS, p.min_speed, p.max_speed))
+        heading = ac.rollout.heading
+        ac.index = self.fleet.append(ac.position, heading, speed, vertical_rate=float(ac.velocity[2]))
+        climb = tuple(float(v) for v in self.dynamics.clamp_commands(takeoff.CLIMB_SPEED_MPS, 0.0,
+                                                                       takeoff.CLIMB_RATE_MPS))
+        ac.rollout, ac.setpoints, ac.position, ac.velocity = None, climb, None, None
+
     def remove(self, aircraft_id):
         ac = self.aircraft.pop(aircraft_id, None)
         if ac is None:
@@ -172,6 +208,8 @@ class Simulator:
     def _refuse(self, ac, aircraft_id):
         if ac is None:
             return "unknown aircraft %d" % aircraft_id
+        if ac.taking_off():
+            return "aircraft %d is on its take-off roll and takes no commands" % aircraft_id
         if ac.rollout is not None:
             return "aircraft %d has landed and takes no commands" % aircraft_id
         if ac.role == SCRIPTED:
@@ -227,7 +265,14 @@ class Simulator:
         self.time += self.dt
         self.steps += 1
         for ac in list(self.aircraft.values()):
-            if ac.rollout is not None:
+            if ac.taking_off():
+                ac.position, ac.velocity, airborne = ac.rollout.state_at(self.time)
+                if airborne:
+                    started = ac.rollout.started
+                    self._lift_off(ac)
+                    self.events.append((self.time, ac.id, "airborne", "50 ft over the runway %.0f s after "
+                                        "brake release" % (self.time - started)))
+            elif ac.rollout is not None:
                 ac.position, ac.velocity, vacated = ac.rollout.state_at(self.time)
                 if vacated:
                     self.remove(ac.id)
@@ -259,8 +304,8 @@ class Simulator:
                 v = ac.velocity
                 out.append(dict(id=ac.id, role=ac.role, position=ac.position.copy(), velocity=v.copy(),
                                 heading=float(math.atan2(ac.rollout.direction[1], ac.rollout.direction[0])),
-                                airspeed=float(np.hypot(v[0], v[1])), bank=0.0, vertical_rate=0.0, primitive_id=-1,
-                                on_ground=True, on_runway=True))
+                                airspeed=float(np.hypot(v[0], v[1])), bank=0.0, vertical_rate=float(v[2]),
+                                primitive_id=-1, on_ground=bool(v[2] == 0.0), on_runway=True))
             else:
                 v = ac.velocity
                 wind = self.dynamics.wind.steady

@@ -270,3 +270,73 @@ def test_scenario_files_bring_their_gusts(tmp_path):
     f.write_text("wind: [0, 0]\ngust_kt: -1\naircraft:\n  - {id: 0, position: [9000, 0, 835]}\n")
     with pytest.raises(ValueError, match="gust_kt >= 0"):
         episode.load_scenario(str(f))
+
+
+def test_a_departure_succeeds_through_its_exit_sector_and_fails_elsewhere(kbtp):
+    """Departures are judged at the 10 km ring: through the exit's sector high
+    enough is a success, elsewhere or too low is wrong_exit; before that the
+    landing test never applies to them."""
+    ref, fe, r = np.asarray(kbtp.reference_point), kbtp.field_elevation, kbtp.departure.exit_radius
+    spec = lambda i, exit_: episode.AircraftSpec(i, runway="26", task="departure", exit=exit_)
+    sc = episode.Scenario("t", [spec(0, "W"), spec(1, "W"), spec(2, "N")])
+    judge = episode.EpisodeJudge(kbtp, sc, max_time=1000.0)
+    decided = {}
+    for t in range(0, 200):
+        out = 9000.0 + 10.0 * t          # radial distance, crossing the ring at t = 100
+        states = [state(0, ref[0] - out, ref[1], fe + 600.0, math.pi),                  # west, high: success
+                  state(1, ref[0] - out * math.cos(0.8), ref[1] + out * math.sin(0.8), fe + 600.0, math.pi),
+                  state(2, ref[0] + 0.0, ref[1] + out, fe + 200.0, math.pi / 2)]        # north, too low
+        for ident, outcome, detail in judge.update(float(t), states):
+            decided[ident] = (outcome, t, detail)
+    assert decided[0][:2] == ("success", 100) and "towards W" in decided[0][2]
+    assert decided[1][:2] == ("wrong_exit", 100) and "outside exit W" in decided[1][2]
+    assert decided[2][:2] == ("wrong_exit", 100) and "below" in decided[2][2]
+    rows = {r_["aircraft"]: r_ for r_ in judge.rows()}
+    assert rows[0]["task"] == "departure" and rows[0]["exit"] == "W"
+
+
+def test_an_arrival_landing_on_a_departures_take_off_roll_is_a_runway_conflict(kbtp):
+    # 1 rolls east on 08 from its threshold, at the far end of the strip from
+    # 0's touchdown on 26 (more than 500 m apart): only the runway rule bites.
+    sc = episode.Scenario("t", [episode.AircraftSpec(0, runway="26"),
+                                episode.AircraftSpec(1, runway="08", task="departure", exit="E")])
+    judge = episode.EpisodeJudge(kbtp, sc, max_time=100.0)
+    decided = {}
+    for t in range(0, 60):
+        rolling = dict(state(1, 2.0 * t, 0.0, kbtp.field_elevation, 0.0), on_runway=True)
+        for ident, outcome, detail in judge.update(float(t), [on_final_26(kbtp, 0, t), rolling]):
+            decided[ident] = (outcome, detail)
+    assert decided[0][0] == "runway_conflict" and "aircraft 1 was on it" in decided[0][1]
+
+
+def test_random_departures_keep_the_arrivals_of_a_seed(kbtp):
+    plain = episode.random_scenario(kbtp, 3, seed=11)
+    mixed = episode.random_scenario(kbtp, 3, seed=11, departures=0.34)
+    assert [a.position for a in mixed.aircraft[:2]] == [a.position for a in plain.aircraft[:2]]
+    (d,) = mixed.departures()
+    assert d.id == 2 and d.task == "departure" and d.runway == "26" and d.exit in [e.name for e in kbtp.entry_directions]
+    assert episode.DEPARTURE_READY_S[0] <= d.ready_s <= episode.DEPARTURE_READY_S[1]
+    assert not plain.departures()
+    # The wind's runway in use is the departures' too; the exits vary over seeds.
+    easterly = episode.random_scenario(kbtp, 3, seed=11, departures=0.34, wind=(-5.0, 0.0, 0.0))
+    assert easterly.departures()[0].runway == "08"
+    exits = {episode.random_scenario(kbtp, 2, seed=s, departures=0.5).departures()[0].exit for s in range(40)}
+    assert len(exits) >= 6
+    assert len(episode.random_scenario(kbtp, 4, seed=3, departures=1.0).departures()) == 4
+    with pytest.raises(ValueError, match="share"):
+        episode.random_scenario(kbtp, 3, seed=1, departures=1.5)
+
+
+def test_scenario_files_say_which_aircraft_depart(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text("aircraft:\n  - {id: 0, position: [0, 0, 0], runway: '26', task: departure, exit: SW, "
+                    "ready_s: 30}\n  - {id: 1, position: [9000, 0, 800], runway: '26', entry: E}\n")
+    sc = episode.load_scenario(str(path))
+    assert [a.task for a in sc.aircraft] == ["departure", "arrival"]
+    assert sc.aircraft[0].exit == "SW" and sc.aircraft[0].ready_s == 30.0
+    for bad, message in (("task: takeoff", "task must be one of"), ("task: departure", "needs an exit"),
+                         ("task: departure, exit: Q", "needs an exit"), ("exit: N", "for departures"),
+                         ("task: departure, exit: N, role: human", "only autonomous")):
+        path.write_text("aircraft:\n  - {id: 0, position: [0, 0, 0], %s}\n" % bad)
+        with pytest.raises(ValueError, match=message):
+            episode.load_scenario(str(path))

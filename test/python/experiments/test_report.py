@@ -130,3 +130,20 @@ def test_runs_of_other_conditions_get_a_condition_column(tmp_path, run, kbtp):
     # Calm runs alone keep the paper's layout.
     assert cli.main(["report", str(run), "--out", str(out)]) == 0
     assert "condition" not in header(out.read_text())
+
+
+def test_a_run_with_departures_says_so_and_how_they_left(tmp_path, run, kbtp):
+    write_folder(tmp_path / "sweep_dep" / "sorts_2", kbtp)
+    metrics = tmp_path / "sweep_dep" / "sorts_2" / "metrics.json"
+    m = json.loads(metrics.read_text())
+    m.update(departures=0.34, departing_aircraft=4, departure_success_rate={"value": 0.75, "ci95": [0.3, 0.95],
+                                                                           "count": 3},
+             wrong_exit_rate={"value": 0.05, "ci95": [0.0, 0.2], "count": 1})
+    metrics.write_text(json.dumps(m))
+    out = tmp_path / "report.md"
+    assert cli.main(["report", str(run), str(tmp_path / "sweep_dep"), "--out", str(out)]) == 0
+    text = out.read_text()
+    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in text.splitlines()
+            if line.startswith("| 2 ")]
+    assert [r[2] for r in rows] == ["calm, true state", "34 % depart"]
+    assert "departures left through their exit sector in 75.0 [30.0, 95.0] % (3 of 4; 1 wrong exit)" in text

@@ -110,3 +110,24 @@ def test_a_mangled_episodes_csv_is_named_with_its_row(tmp_path):
     (tmp_path / "episodes.csv").write_text("\n".join(text) + "\n")
     with pytest.raises(ValueError, match=r"episodes.csv, row 3: .*three hundred"):
         results.ResultStore(str(tmp_path), CONFIG)
+
+
+def test_a_folder_from_before_departures_resumes_as_arrivals(tmp_path):
+    """An episodes.csv without the task and exit columns (written before
+    departures) reads as arrivals and is rewritten with them, so the rows a
+    resumed run appends fit; departure rows count in their own rate."""
+    old = [c for c in results.COLUMNS if c not in results.ADDED_COLUMNS]
+    lines = [",".join(old)]
+    for r in rows(0, ["success", "timeout"]):
+        lines.append(",".join("" if r.get(c) is None else str(r[c]) for c in old))
+    (tmp_path / "episodes.csv").write_text("\n".join(lines) + "\n")
+    store = results.ResultStore(str(tmp_path), CONFIG)
+    assert [r["task"] for r in store.rows] == ["arrival", "arrival"]
+    assert (tmp_path / "episodes.csv").read_text().splitlines()[0] == ",".join(results.COLUMNS)
+    store.add_episode([dict(r, task="departure", exit="W") for r in rows(1, ["success", "wrong_exit"])])
+    again = results.ResultStore(str(tmp_path), CONFIG)
+    m = again.metrics()
+    assert again.done_episodes() == [0, 1] and m["departing_aircraft"] == 2
+    assert m["departure_success_rate"]["value"] == pytest.approx(0.5)
+    assert m["wrong_exit_rate"]["count"] == 1
+    assert m["reference_error_km"]["value"] == pytest.approx(0.4)   # the arrival's only
