@@ -330,12 +330,25 @@ class PlannerNode {
     for (const sorts::AircraftState& a : msg->aircraft) {
       if (finite_state(a)) observed_.push_back(observed(a));
       // Nobody announces a departure on our frequency here: an aircraft
-      // whose first report this episode is on the runway is taking off
-      // (a landing one flew in first). Its exit stays unknown.
-      if (seen_.insert(a.id).second && a.on_runway) departing_ids_.insert(a.id);
+      // whose first report this episode is on the runway, or low and
+      // climbing over the field (its reports on the roll lost, as ADS-B
+      // reports are), is taking off; a landing one flew in first. Its exit
+      // stays unknown.
+      if (seen_.insert(a.id).second && (a.on_runway || climbing_out(a))) departing_ids_.insert(a.id);
     }
     tracks_.observe(t, observed_);
     if (msg->decision) decide(*msg);
+  }
+
+  // Low over the field and climbing: what a departure's first report looks
+  // like when its reports on the runway were lost.
+  bool climbing_out(const sorts::AircraftState& a) const {
+    constexpr double kFieldRadius = 2000.0;  // [m] from the reference point: the runway and its ends
+    constexpr double kLow = 150.0;           // [m] above the field: half pattern altitude
+    constexpr double kClimb = 1.0;           // [m/s]
+    const Eigen::Vector2d xy(a.position.x, a.position.y);
+    return (xy - airport_.reference_point).norm() < kFieldRadius &&
+           a.position.z - airport_.field_elevation < kLow && a.vertical_rate > kClimb;
   }
 
   // A new episode plans as a freshly started node would: no tree to reuse,
