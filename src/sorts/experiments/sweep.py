@@ -13,15 +13,24 @@ interrupt on to the roslaunch jobs it is running. Or create the file
 OUT/STOP: running jobs finish their chunk and no new job starts (every runner
 sharing OUT, shards included, stops between jobs). The file stays: a run
 refuses to start while it exists, so remove it to go on.
+
+Two runs must not share a job: a job whose folder another process is running
+(its lock file, ``.running``, is held) or whose ROS master port already has a
+listener (another sweep on the same --base-port would join that master, and
+the two episode managers and simulators would end each other's episodes)
+fails at once with the reason (exit codes BUSY_FOLDER and BUSY_PORT), and its
+folder is left as it was.
 """
 
 import csv
 import dataclasses
+import fcntl
 import json
 import os
 import re
 import shutil
 import signal
+import socket
 import subprocess
 import threading
 import time
@@ -33,6 +42,16 @@ STOP_FILE = "STOP"
 EPISODE_FILE = re.compile(r"ep_(\d+)")  # episodes/ep_NNNN.png, ep_NNNN_tracks.csv, ...
 # Exit code of a job the runner did not start because it was told to stop.
 NOT_STARTED = None
+BUSY_FOLDER = 75   # another process runs this job's folder (EX_TEMPFAIL)
+BUSY_PORT = 98     # the job's ROS master port is taken (EADDRINUSE)
+LOCK_FILE = ".running"
+
+
+def port_in_use(port, host="127.0.0.1"):
+    """Does something listen on `port` (a ROS master of another run)?"""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.settimeout(0.5)
+        return s.connect_ex((host, port)) == 0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -118,6 +137,19 @@ def run(job_list, out, seed=1, workers=2, launch_args=(), log=print, command=ros
     def run_job(job, port):
         folder = os.path.abspath(os.path.join(out, job.name))
         os.makedirs(folder, exist_ok=True)
+        with open(os.path.join(folder, LOCK_FILE), "w") as lockf:
+            try:
+                fcntl.flock(lockf, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                log("%s: another process is running %s; not starting it twice" % (job.name, folder))
+                return BUSY_FOLDER
+            if port_in_use(port):
+                log("%s: port %d already has a listener (another sweep's ROS master?); give this run another "
+                    "--base-port" % (job.name, port))
+                return BUSY_PORT
+            return launch_job(job, folder, port)   # the lock is held until the job ends
+
+    def launch_job(job, folder, port):
         env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port)
         with open(os.path.join(folder, "roslaunch.log"), "a") as logf:
             proc = subprocess.Popen(command(job, folder, port, seed, launch_args), env=env,

@@ -151,3 +151,33 @@ def test_a_duplicated_episode_keeps_the_rows_and_files_of_one_folder(tmp_path):
     episodes = tmp_path / "merged" / "sorts_2" / "episodes"
     assert (episodes / "ep_0001_tracks.csv").read_text() == "first"
     assert (episodes / "ep_0002_tracks.csv").read_text() == "second"
+
+
+def test_a_job_run_elsewhere_or_on_a_taken_port_is_not_started_twice(tmp_path):
+    """Two sweeps must not share a chunk folder or a ROS master port: the
+    second is refused with the reason and the folder is left as it was."""
+    import fcntl
+    import socket
+
+    todo = sweep.jobs(["sorts"], [2], episodes=2, chunk=2)
+    folder = tmp_path / todo[0].name
+    folder.mkdir(parents=True)
+    messages = []
+    with open(folder / sweep.LOCK_FILE, "w") as held:       # another runner has it
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        codes = sweep.run(todo, str(tmp_path), workers=1, log=messages.append, command=_job_that_writes(2))
+    assert codes == {todo[0].name: sweep.BUSY_FOLDER}
+    assert any("another process is running" in m for m in messages)
+    assert not (folder / "episodes.csv").exists()
+    with socket.socket() as master:                          # another sweep's master on our port
+        master.bind(("127.0.0.1", 0))
+        master.listen(1)
+        port = master.getsockname()[1]
+        codes = sweep.run(todo, str(tmp_path), workers=1, log=messages.append, command=_job_that_writes(2),
+                          base_port=port)
+    assert codes == {todo[0].name: sweep.BUSY_PORT}
+    assert any("port %d already has a listener" % port in m for m in messages)
+    # Free again: it runs.
+    codes = sweep.run(todo, str(tmp_path), workers=1, log=messages.append, command=_job_that_writes(2),
+                      base_port=port)
+    assert codes == {todo[0].name: 0}
