@@ -6,7 +6,8 @@ exit direction) a departure path: the tracks of one group (labelled by
 the part the planner flies (arrivals from the last inbound crossing of the
 spawn ring to the last sample in the runway's goal region; departures up to
 the first outbound crossing of the spawn ring), the group's **medoid** (the
-track with the least mean closest-point distance to the others) is picked,
+track with the least mean distance to the others, point by point at equal
+shares of their way) is picked,
 smoothed, resampled and written to a CSV file that the C++ core loads
 (``sorts._core.ReferencePathSet``; format in the README):
 
@@ -33,9 +34,7 @@ HEADER = "kind,runway,direction,index,x_m,y_m,z_m"
 STEP_M = 50.0                 # arc-length spacing of the stored paths
 SMOOTH_SIGMA_M = 100.0        # Gaussian smoothing along the path
 MAX_TRACKS_PER_GROUP = 200    # reservoir kept per group while reading a folder
-MAX_CANDIDATES = 40           # medoid candidates (and references) per group
-MEDOID_POINTS = 100           # points per track in the medoid distances
-MEDOID_SPACING_M = 10.0       # vertex spacing of the tracks they are measured against
+MEDOID_POINTS = 100           # points per track in the medoid distances (2 % of the way apart)
 
 KINDS = (track_labels.ARRIVAL, track_labels.DEPARTURE)
 
@@ -106,42 +105,33 @@ def mean_closest_distance(path, trajectory):
     return float(closest_distances(trajectory.T, path).mean())
 
 
-def _thin(xyz, n):
-    """At most n points of a polyline, evenly spaced by index, ends kept."""
-    if len(xyz) <= n:
-        return xyz
-    return xyz[np.unique(np.linspace(0, len(xyz) - 1, n).round().astype(int))]
+def aligned_points(xyz, n=MEDOID_POINTS):
+    """n points of a polyline at equal shares of its 3D arc length (ends
+    kept): the i-th point of two tracks is where each has flown i / (n - 1)
+    of its way."""
+    xyz = np.asarray(xyz, dtype=float)
+    s = arc_length(xyz)
+    u = np.linspace(0.0, s[-1], n)
+    return np.column_stack([np.interp(u, s, xyz[:, k]) for k in range(3)])
 
 
-def track_distance(a, b):
-    """Symmetric mean closest-point distance between two polylines [m]."""
-    return 0.5 * (closest_distances(a, b).mean() + closest_distances(b, a).mean())
+def medoid(tracks, points=MEDOID_POINTS):
+    """Index of the track with the least mean distance to the others, where
+    the distance of two tracks is the mean distance between their points at
+    equal shares of their way (``aligned_points``).
 
-
-def medoid(tracks, rng=None, max_candidates=MAX_CANDIDATES, points=MEDOID_POINTS, spacing=MEDOID_SPACING_M):
-    """Index of the track with the least mean symmetric closest-point distance
-    to the others. Large groups are subsampled: at most ``max_candidates``
-    candidates, each compared with at most as many references. For speed the
-    distances go from each track thinned to ``points`` vertices to the other
-    track's vertices resampled every ``spacing`` m (a k-d tree query; it
-    overestimates the distance to the polyline by at most spacing / 2)."""
-    from scipy.spatial import cKDTree
-
+    Why in step and not closest point: a track that flies an extra circuit,
+    a 360 or a go-around passes close to every variant of the others, so by
+    closest-point distance it looks central (such tracks were the medoids of
+    4 of the 16 arrival groups, up to twice the group's median length, and
+    the planner followed them round their loops). In step, its points fall
+    behind the others' from the loop on, and the typical way is picked."""
     n = len(tracks)
     if n <= 2:
         return 0
-    rng = rng if rng is not None else np.random.default_rng(0)
-    cand = np.arange(n) if n <= max_candidates else np.sort(rng.choice(n, max_candidates, replace=False))
-    refs = cand if n <= max_candidates else np.sort(rng.choice(n, max_candidates, replace=False))
-    used = sorted(set(cand.tolist()) | set(refs.tolist()))
-    thin = {i: _thin(tracks[i], points) for i in used}
-    trees = {i: cKDTree(resample(tracks[i], spacing)) for i in used}
-    cost = []
-    for i in cand:
-        d = [0.5 * (trees[j].query(thin[i])[0].mean() + trees[i].query(thin[j])[0].mean())
-             for j in refs if j != i]
-        cost.append(np.mean(d))
-    return int(cand[int(np.argmin(cost))])
+    a = np.stack([aligned_points(t, points) for t in tracks])  # (n, points, 3)
+    cost = np.array([np.linalg.norm(a - a[i], axis=2).mean(axis=1).sum() for i in range(n)])
+    return int(np.argmin(cost))
 
 
 def _headings(xyz):
@@ -228,13 +218,12 @@ class TrackGroups:
         return label
 
 
-def build_paths(airport, groups, step=STEP_M, sigma_m=SMOOTH_SIGMA_M, seed=0):
+def build_paths(airport, groups, step=STEP_M, sigma_m=SMOOTH_SIGMA_M):
     """{(kind, runway, direction): (M, 3) path} from ``TrackGroups.groups``."""
-    rng = np.random.default_rng(seed)
     paths = {}
     for key in sorted(groups):
         tracks = groups[key]
-        best = tracks[medoid(tracks, rng)]
+        best = tracks[medoid(tracks)]
         path = resample(smooth(best, sigma_m / step), step)
         if key[0] == track_labels.ARRIVAL:
             # Smoothing moves the end a little: end again at the last aligned goal vertex.

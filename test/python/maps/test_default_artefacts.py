@@ -20,6 +20,18 @@ def test_default_reference_paths_fly_the_pattern(kbtp, default_paths):
     _check_paths(kbtp, default_paths, ring_tolerance=2 * rp.STEP_M)
 
 
+def test_default_arrival_paths_fly_no_loop(kbtp, default_paths):
+    # A reference that turns through a full circle holds a loop (a 360, an
+    # extra circuit, a go-around), and the planner's p_r leads the ego round
+    # it: the closest-point medoid picked such tracks for 4 of 16 groups.
+    for r, rwy in enumerate(kbtp.runways):
+        for k, entry in enumerate(kbtp.entry_directions):
+            xyz = np.asarray(rp.lookup(default_paths, kbtp, "arrival", rwy.name, entry.name).points).T
+            d = np.diff(xyz[:, :2], axis=0)
+            heading = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+            assert math.degrees(heading.max() - heading.min()) < 360.0, (rwy.name, entry.name)
+
+
 def test_default_reference_paths_agree_between_cpp_and_python(kbtp, default_paths):
     # The documented CSV read with plain Python, against what the C++ loader holds.
     rows = {}

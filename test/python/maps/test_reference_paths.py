@@ -94,10 +94,29 @@ def test_medoid_is_the_central_track():
     base = np.column_stack([np.linspace(0, 5000, 101), np.zeros(101), np.full(101, 700.0)])
     group = [base + [0, dy, 0] for dy in (0.0, 40.0, 80.0, 2500.0)]
     assert rp.medoid(group) == 1
-    # Subsampled (20 of 61 candidates, 20 references) it still picks a
-    # central track: one in the middle fifth of the spread.
     many = [base + [0, dy, 0] for dy in np.linspace(-500, 500, 61)]
-    assert abs(rp.medoid(many, max_candidates=20) - 30) <= 6
+    assert rp.medoid(many) == 30
+
+
+def _with_a_360(track, at, radius=400.0):
+    """The track with a full left circle of `radius` flown at vertex `at`."""
+    a = np.linspace(0.0, 2.0 * np.pi, 64)[1:-1]
+    p = track[at]
+    circle = np.column_stack([p[0] + radius * np.sin(a), p[1] + radius * (1.0 - np.cos(a)), np.full(len(a), p[2])])
+    return np.concatenate([track[:at + 1], circle, track[at + 1:]])
+
+
+def test_medoid_is_not_a_track_that_flies_a_loop():
+    # Pilots on one way, 30 m apart; the two in the middle fly a 360 on the
+    # way (as generated pilots do when they make room). Point by point they
+    # fall behind the others from the circle on, so a plain track is the
+    # medoid, the one nearest the middle of the plain ones, and not the
+    # middle track itself.
+    base = np.column_stack([np.linspace(0, 8000, 161), np.zeros(161), np.full(161, 700.0)])
+    group = [base + [0, dy, 0] for dy in (-90.0, -60.0, -30.0, 0.0, 30.0, 60.0, 90.0)]
+    group[3] = _with_a_360(group[3], 60)
+    group[4] = _with_a_360(group[4], 80)
+    assert rp.medoid(group) == 2
 
 
 def test_resample_and_smooth_keep_the_ends():
