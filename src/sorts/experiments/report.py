@@ -21,12 +21,13 @@ COLUMNS = ("agents", "algorithm", "episodes", "success %", "LS %", "runway confl
 
 
 CALM = "calm, true state"
+CALM_RUNWAY = "26"   # self_play.launch's default runway:=
 
 
 def condition(m):
-    """The operating condition of a run, from its config (#16): its wind, its
-    share of departures and whether the planners saw traffic through ADS-B;
-    CALM for the default."""
+    """The operating condition of a run, from its config (#16): its wind (or,
+    in calm air, a runway other than the default), its share of departures
+    and whether the planners saw traffic through ADS-B; CALM for the default."""
     parts = []
     if m.get("random_wind"):
         parts.append("random wind")
@@ -34,6 +35,10 @@ def condition(m):
         gust = m.get("gust_kt") or 0.0
         parts.append("wind %03.0f/%.0f%s" % (m.get("wind_from_deg") or 0.0, m.get("wind_kt") or 0.0,
                                              " gusts %.0f" % gust if gust else ""))
+    elif str(m.get("runway") or CALM_RUNWAY) != CALM_RUNWAY:
+        # In calm air the runway is the run's own choice (runway:=); in a
+        # wind it is the one most nearly into it, which the wind names.
+        parts.append("calm, runway %s" % m["runway"])
     if m.get("departures"):
         parts.append("%.0f %% depart" % (100.0 * m["departures"]))
     adsb = m.get("adsb")

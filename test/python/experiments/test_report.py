@@ -132,6 +132,24 @@ def test_runs_of_other_conditions_get_a_condition_column(tmp_path, run, kbtp):
     assert "condition" not in header(out.read_text())
 
 
+def test_a_calm_run_on_the_other_runway_says_which(tmp_path, run, kbtp):
+    # runway:=08 in calm air is a condition of its own; in a wind the wind names the runway.
+    write_folder(tmp_path / "sweep_08" / "sorts_2", kbtp)
+    metrics = tmp_path / "sweep_08" / "sorts_2" / "metrics.json"
+    m = json.loads(metrics.read_text())
+    m.update(runway="08")
+    metrics.write_text(json.dumps(m))
+    out = tmp_path / "report.md"
+    assert cli.main(["report", str(run), str(tmp_path / "sweep_08"), "--out", str(out)]) == 0
+    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in out.read_text().splitlines()
+            if line.startswith("| 2 ")]
+    assert [r[2] for r in rows] == ["calm, true state", "calm, runway 08"]
+    m.update(wind_kt=10.0, wind_from_deg=80.0)
+    metrics.write_text(json.dumps(m))
+    assert cli.main(["report", str(run), str(tmp_path / "sweep_08"), "--out", str(out)]) == 0
+    assert "| wind 080/10 |" in out.read_text()
+
+
 def test_a_run_with_departures_says_so_and_how_they_left(tmp_path, run, kbtp):
     write_folder(tmp_path / "sweep_dep" / "sorts_2", kbtp)
     metrics = tmp_path / "sweep_dep" / "sorts_2" / "metrics.json"
