@@ -59,6 +59,11 @@ def resample(xyz, step=STEP_M):
     targets = np.arange(0.0, s[-1], step)
     if s[-1] - targets[-1] > 1e-6:
         targets = np.append(targets, s[-1])
+    return _at_arc_lengths(xyz, s, targets)
+
+
+def _at_arc_lengths(xyz, s, targets):
+    """The polyline's points at arc lengths `targets` (s: its cumulative arc length)."""
     return np.column_stack([np.interp(targets, s, xyz[:, k]) for k in range(3)])
 
 
@@ -111,8 +116,7 @@ def aligned_points(xyz, n=MEDOID_POINTS):
     of its way."""
     xyz = np.asarray(xyz, dtype=float)
     s = arc_length(xyz)
-    u = np.linspace(0.0, s[-1], n)
-    return np.column_stack([np.interp(u, s, xyz[:, k]) for k in range(3)])
+    return _at_arc_lengths(xyz, s, np.linspace(0.0, s[-1], n))
 
 
 def medoid(tracks, points=MEDOID_POINTS):

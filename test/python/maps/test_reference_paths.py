@@ -119,6 +119,24 @@ def test_medoid_is_not_a_track_that_flies_a_loop():
     assert rp.medoid(group) == 2
 
 
+def test_medoid_is_not_a_track_that_flies_an_extra_circuit():
+    # Three pilots turn onto the last leg early (the short way), three late
+    # (the long way); a seventh flies the long way, then the short way's
+    # last leg out and back (a go-around). By closest-point distance, the
+    # builder's measure before, it lies near every other track and is the
+    # medoid; point by point it falls behind them, and the middle short way is.
+    def way(points, dy=0.0):
+        return rp.resample(np.array([[x, y + dy, 700.0] for x, y in points]), 50.0)
+    short = [(0, 0), (3000, 0), (3000, 3000)]
+    long_way = [(0, 0), (5000, 0), (5000, 3000), (3000, 3000)]
+    group = [way(short, dy) for dy in (-40.0, 0.0, 40.0)] + [way(long_way, dy) for dy in (-40.0, 0.0, 40.0)]
+    group.append(way(long_way + [(3000, 0), (3000, 3000)]))
+    closest = [np.mean([0.5 * (rp.closest_distances(a, b).mean() + rp.closest_distances(b, a).mean())
+                        for j, b in enumerate(group) if j != i]) for i, a in enumerate(group)]
+    assert int(np.argmin(closest)) == 6   # the case's premise
+    assert rp.medoid(group) == 1
+
+
 def test_resample_and_smooth_keep_the_ends():
     xyz = np.array([[0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [100.0, 130.0, 0.0]])
     out = rp.resample(xyz, 50.0)
