@@ -24,6 +24,10 @@
        doc="how much more an altitude error counts than a horizontal one in p_r's distance"/>
   <arg name="reference_circuit_temperature" default="50.0"
        doc="p_r kernel temperature while the pattern circuit guides (base, final, after a missed landing) [m]"/>
+  <arg name="reference_circuit_rollout" default="10.0"
+       doc="while the circuit guides, p_r scores each primitive flown this long, then rolled out wings level: the decision period [s]; 0: whole primitives (the paper)"/>
+  <arg name="reference_final_temperature" default="25.0"
+       doc="p_r kernel temperature on final (within 250 m of the circuit's straight final or the runway) [m]"/>
   <arg name="reference_circuit_zone" default="2500.0"
        doc="the last metres of the arrival path (and after its end) guided by the runway's pattern circuit [m]; 0: never"/>
   <arg name="tree_markers" default="false" doc="publish the ego's explored futures on /planner_tree_markers"/>
@@ -56,6 +60,8 @@
       <param name="reference/circuit_zone_m" value="$(arg reference_circuit_zone)"/>
       <param name="reference/vertical_weight" value="$(arg reference_vertical_weight)"/>
       <param name="reference/circuit_temperature_m" value="$(arg reference_circuit_temperature)"/>
+      <param name="reference/circuit_rollout_s" value="$(arg reference_circuit_rollout)"/>
+      <param name="reference/final_temperature_m" value="$(arg reference_final_temperature)"/>
       <param name="tree_markers" value="$(arg tree_markers)"/>
       <param name="traffic_topic" value="$(eval '/adsb/traffic_%d' % int(aircraft_id) if adsb else '/traffic')"/>
       <param name="coast_s" value="$(eval coast_s if adsb else 0.0)"/>

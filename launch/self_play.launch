@@ -74,6 +74,7 @@
     <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
+    <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
   </include>
   <include if="$(eval agents > 1)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="1"/>
@@ -85,6 +86,7 @@
     <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
+    <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
   </include>
   <include if="$(eval agents > 2)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="2"/>
@@ -96,6 +98,7 @@
     <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
+    <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
   </include>
   <include if="$(eval agents > 3)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="3"/>
@@ -107,6 +110,7 @@
     <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
+    <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
   </include>
   <include if="$(eval agents > 4)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="4"/>
@@ -118,6 +122,7 @@
     <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
+    <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
   </include>
   <include if="$(eval agents > 5)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="5"/>
@@ -129,6 +134,7 @@
     <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
+    <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
   </include>
   <include if="$(eval agents > 6)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="6"/>
@@ -140,6 +146,7 @@
     <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
+    <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
   </include>
   <include if="$(eval agents > 7)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="7"/>
@@ -151,6 +158,7 @@
     <arg name="planner_config" value="$(arg planner_config)"/>
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
+    <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
   </include>
 
   <node pkg="sorts" type="episode_manager" name="episode_manager" output="screen" required="$(arg required)">

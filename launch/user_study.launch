@@ -67,6 +67,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="intent_deadline_ms" value="$(eval 1000.0 * decision_deadline)"/>
     <arg name="respawn" value="true"/>
+    <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
   </include>
   <include file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="2"/>
@@ -75,6 +76,7 @@
     <arg name="separation" value="$(arg separation)"/>
     <arg name="intent_deadline_ms" value="$(eval 1000.0 * decision_deadline)"/>
     <arg name="respawn" value="true"/>
+    <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
   </include>
 
   <!-- The pilot model flies the human second pilot (aircraft 3) and, with input:=pilot_model, the participant (0). -->

@@ -80,6 +80,12 @@ class PathReferenceModel : public ReferenceModel {
   static constexpr double kPilotVerticalWeight = 4.0;
   // And its kernel temperature near the runway (~reference/circuit_temperature_m) [m].
   static constexpr double kPilotCircuitTemperature = 50.0;
+  // And its roll-out time near the runway (~reference/circuit_rollout_s) [s]:
+  // the planner node's decision period.
+  static constexpr double kPilotCircuitRollout = 10.0;
+  // And on final (~reference/final_temperature_m) [m].
+  static constexpr double kPilotFinalTemperature = 25.0;
+  static constexpr double kFinalCorridor = 250.0;  // [m] from the circuit's final
   // progress() discounts the share of the path flown by exp(-distance / this):
   // an aircraft 2 km off its path is worth about a third of what the same
   // point on the path is (a departure's value must fall as it strays, or
@@ -102,6 +108,25 @@ class PathReferenceModel : public ReferenceModel {
   void set_circuit_temperature(double temperature);
   double circuit_temperature() const { return circuit_temperature_; }
   double vertical_weight() const { return vertical_weight_; }
+  // While the circuit guides, each primitive is scored as it is flown: the
+  // caller re-plans after `seconds` (its decision period, half a primitive),
+  // so past that time the primitive's samples are replaced by a wings-level
+  // roll-out along its last chord (same speed and vertical rate, so the same
+  // arc lengths). A primitive scored whole fits the path only if all its 20 s
+  // do: 785 m out on final and 89 m off the centreline, p_r liked best the
+  // 2 deg bank that reaches the centreline at 20 s, too late once only 10 s
+  // of it are flown before the funnel narrows; scored as flown, the 7 deg
+  // correction (#14, gtest). 0: off (the paper: whole primitives). Throws
+  // std::invalid_argument for a negative or non-finite time.
+  void set_circuit_rollout(double seconds);
+  // The kernel temperature on final: while the circuit guides and the
+  // aircraft is within kFinalCorridor of the circuit's straight final (or of
+  // the runway past the threshold), where the landing funnel is 30-110 m
+  // wide; the circuit temperature until set. Throws std::invalid_argument
+  // like set_temperature.
+  void set_final_temperature(double temperature);
+  double final_temperature() const { return final_temperature_ > 0.0 ? final_temperature_ : circuit_temperature_; }
+  double circuit_rollout() const { return circuit_rollout_; }
 
   // The path (index into the set) an agent follows; throws
   // std::out_of_range for an index outside the set.
@@ -134,7 +159,15 @@ class PathReferenceModel : public ReferenceModel {
   double circuit_zone_ = 0.0;
   double vertical_weight_ = 1.0;
   double circuit_temperature_ = kDefaultTemperature;
+  double circuit_rollout_ = 0.0;
+  double final_temperature_ = 0.0;  // 0: unset (the circuit temperature)
+  // Per runway: the circuit arc lengths of its straight final [from, length]
+  // and of the runway past the threshold [0, to].
+  std::vector<double> final_from_, touchdown_to_;
   double temperature_;
+  // The rolled-out successors (set_circuit_rollout): sized on first use and
+  // reused, so scoring allocates nothing per node. The planner is single-threaded.
+  mutable SuccessorTrajectories rolled_;
   std::unordered_map<int, int> by_agent_;
 };
 

@@ -1,7 +1,7 @@
 // The traffic-pattern circuit of a runway as a reference path: the closed
 // rectangle pilots fly after a go-around or a missed landing, and the base
 // and final every arrival ends with (AC 90-66C, AIM 4-3-3). It starts at the
-// threshold: upwind along the runway, climbing to within 300 ft of pattern
+// threshold: upwind along the runway, level over the touchdown zone, then climbing to within 300 ft of pattern
 // altitude by the crosswind turn past the departure end; crosswind to the
 // downwind offset at pattern altitude; downwind, descending from abeam the
 // threshold; base; and a final on the stabilised-approach glide path
@@ -9,7 +9,10 @@
 // extension plus one turn radius. Its turns are arcs of kTurnRadius (about
 // 25 deg of bank at 80 kt), as pilots fly them.
 // Built from the airport's pattern geometry, not from data, so it exists for
-// every runway and is exactly what the landing definition accepts.
+// every runway and is exactly what the landing definition accepts. It is a
+// closed path: its last point is its first, the threshold, so the in-step
+// walk of p_r goes on from final over the runway (level over the touchdown
+// zone) and up the upwind.
 #pragma once
 
 #include "sorts/airport.h"

@@ -35,13 +35,19 @@ struct ReferencePath {
   Eigen::VectorXd arc_length;   // M, [m], arc_length(0) = 0, non-decreasing
   Eigen::Matrix3Xd chunk_centre;  // centre of chunk c (segments [c * kChunk, (c + 1) * kChunk))
   Eigen::VectorXd chunk_radius;   // radius holding all of the chunk's vertices
+  // A loop (its last point is its first, like a runway's pattern circuit):
+  // arc lengths past its end go round again, so an aircraft walked past the
+  // threshold along the circuit is compared with the runway ahead, not held
+  // at the threshold point (which taught p_r to point at it, #14).
+  bool closed = false;
 
   // Builds from points (3 x M, M >= 2): fills arc_length and the chunk spheres.
   static ReferencePath from_points(PathKind kind, int runway, int direction, const Eigen::Matrix3Xd& points);
 
   int size() const { return static_cast<int>(points.cols()); }
   double length() const { return arc_length(arc_length.size() - 1); }
-  // The point at arc length s, clamped to the path's ends.
+  // The point at arc length s, clamped to the path's ends (a closed path:
+  // s past the end wraps round to its start).
   Eigen::Vector3d at(double s) const;
 };
 

@@ -23,7 +23,13 @@ PathReferenceModel::PathReferenceModel(const ReferencePathSet& paths, const Airp
   if (!(circuit_zone >= 0.0) || !std::isfinite(circuit_zone)) {
     throw std::invalid_argument("reference model: circuit_zone must be a finite number of metres >= 0");
   }
-  for (int r = 0; r < static_cast<int>(airport.runways.size()); ++r) circuits_.push_back(pattern_circuit(airport, r));
+  for (int r = 0; r < static_cast<int>(airport.runways.size()); ++r) {
+    circuits_.push_back(pattern_circuit(airport, r));
+    // pattern_circuit: a straight final of base_extension + one turn radius,
+    // and the level touchdown zone after the threshold.
+    final_from_.push_back(circuits_.back().length() - (airport.pattern.base_extension + kTurnRadius));
+    touchdown_to_.push_back(airport.landing.past_threshold_max);
+  }
 }
 
 void PathReferenceModel::set_circuit_temperature(double temperature) {
@@ -32,6 +38,22 @@ void PathReferenceModel::set_circuit_temperature(double temperature) {
                                 std::to_string(temperature));
   }
   circuit_temperature_ = temperature;
+}
+
+void PathReferenceModel::set_circuit_rollout(double seconds) {
+  if (!(seconds >= 0.0) || !std::isfinite(seconds)) {
+    throw std::invalid_argument("reference model: circuit roll-out must be a finite number of seconds >= 0, not " +
+                                std::to_string(seconds));
+  }
+  circuit_rollout_ = seconds;
+}
+
+void PathReferenceModel::set_final_temperature(double temperature) {
+  if (!(temperature > 0.0) || !std::isfinite(temperature)) {
+    throw std::invalid_argument("reference model: final temperature must be a positive number of metres, not " +
+                                std::to_string(temperature));
+  }
+  final_temperature_ = temperature;
 }
 
 void PathReferenceModel::set_vertical_weight(double weight) {
@@ -120,15 +142,46 @@ void PathReferenceModel::distribution(const AgentKey& agent, const Pose& start, 
   }
   const ReferencePath& ref = *guide;
   const int n = static_cast<int>(succ.x.rows());
-  mean_aligned_distances(ref, succ, out.head(n), vertical_weight_);
+  const bool near_runway = !circuits_.empty() && guide >= circuits_.data() && guide < circuits_.data() + circuits_.size();
+  const SuccessorTrajectories* scored = &succ;
+  if (near_runway && circuit_rollout_ > 0.0 && succ.placed_from != nullptr) {
+    const PrimitiveLibrary& lib = *succ.placed_from;
+    const int cols = static_cast<int>(succ.x.cols());
+    int cut = 1;  // the first sample at or after the roll-out time (at least the second)
+    while (cut < cols - 1 && lib.sample_time(cut) < circuit_rollout_ - 1e-9) ++cut;
+    if (cut < cols - 1) {
+      rolled_.x = succ.x;
+      rolled_.y = succ.y;
+      rolled_.z = succ.z;
+      rolled_.placed_from = succ.placed_from;
+      for (int k = cut + 1; k < cols; ++k) {
+        const double steps = k - cut;
+        rolled_.x.col(k) = succ.x.col(cut) + steps * (succ.x.col(cut) - succ.x.col(cut - 1));
+        rolled_.y.col(k) = succ.y.col(cut) + steps * (succ.y.col(cut) - succ.y.col(cut - 1));
+        rolled_.z.col(k) = succ.z.col(cut) + steps * (succ.z.col(cut) - succ.z.col(cut - 1));
+      }
+      scored = &rolled_;
+    }
+  }
+  mean_aligned_distances(ref, *scored, out.head(n), vertical_weight_);
   double d_min = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) d_min = std::min(d_min, out(i));  // NaN rows do not set the minimum
   // exp(-(d - d_min) / T): the best primitive gets 1, nothing underflows for
   // the others that matter; normalised so p_r is a distribution.
   // Near the runway (guided by the circuit) the kernel is sharper: on base and
-  // final a pilot holds the centreline and glide path far tighter than en route.
-  const bool near_runway = !circuits_.empty() && guide >= circuits_.data() && guide < circuits_.data() + circuits_.size();
-  const double inv_t = 1.0 / (near_runway ? circuit_temperature_ : temperature_);
+  // final a pilot holds the centreline and glide path far tighter than en
+  // route, and on final (the landing funnel is 30-110 m wide) tighter still.
+  double t = temperature_;
+  if (near_runway) {
+    t = circuit_temperature_;
+    if (final_temperature_ > 0.0) {
+      const size_t r = static_cast<size_t>(guide - circuits_.data());
+      const PathProjection at = closest_point(*guide, start.position);
+      const bool on_final = at.distance < kFinalCorridor && (at.arc_length >= final_from_[r] || at.arc_length <= touchdown_to_[r]);
+      if (on_final) t = final_temperature_;
+    }
+  }
+  const double inv_t = 1.0 / t;
   double sum = 0.0;
   for (int i = 0; i < n; ++i) {
     out(i) = std::exp(-(out(i) - d_min) * inv_t);

@@ -22,6 +22,12 @@ ReferencePath pattern_circuit(const Airport& airport, int runway, double spacing
   const double above = 0.5 * airport.landing.above_glide_path;
   const double gp = std::tan(airport.landing.glide_path);
   const double crosswind_turn = rwy.length + 300.0;  // past the departure end
+  // The circuit is a loop (ReferencePath::closed): an aircraft on short final
+  // is walked on past the threshold along the runway, level over the part of
+  // it where the landing definition still counts samples, then up the
+  // upwind; it is never held at the threshold point, which taught p_r to
+  // point the aircraft at it from the side instead of lining up (#14).
+  const double touchdown = std::min(airport.landing.past_threshold_max, 0.5 * crosswind_turn);
   auto at = [&](double along, double side, double z) {
     const Eigen::Vector2d p = t + along * d + side * n;
     return Eigen::Vector3d(p.x(), p.y(), z);
@@ -33,6 +39,7 @@ ReferencePath pattern_circuit(const Airport& airport, int runway, double spacing
   const double far = base + 2.0 * kTurnRadius;
   const std::vector<Eigen::Vector3d> corners = {
       at(0.0, 0.0, field + above),                             // threshold
+      at(touchdown, 0.0, field + above),                       // level over the touchdown zone
       at(crosswind_turn, 0.0, pattern - 91.44),                // upwind: within 300 ft of pattern altitude
       at(crosswind_turn, offset, pattern),                     // crosswind
       at(0.0, offset, pattern),                                // downwind, abeam the threshold

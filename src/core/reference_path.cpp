@@ -93,7 +93,11 @@ Eigen::Vector3d point_before_vertex(const ReferencePath& path, int i, double s) 
 Eigen::Vector3d at_forward(const ReferencePath& path, double s, int& vertex) {
   const int m = path.size();
   if (!(s > 0.0)) return path.points.col(0);  // also NaN
-  if (s >= path.length()) return path.points.col(m - 1);
+  if (s >= path.length()) {
+    if (!path.closed) return path.points.col(m - 1);
+    s = std::fmod(s, path.length());  // round again: the search restarts once, then resumes
+    if (vertex > 1 && path.arc_length(vertex - 1) > s) vertex = 1;
+  }
   int i = vertex;
   while (i < m && path.arc_length(i) <= s) ++i;  // first vertex with arc length > s
   vertex = i;
@@ -193,6 +197,7 @@ ReferencePath ReferencePath::from_points(PathKind kind, int runway, int directio
   path.arc_length(0) = 0.0;
   for (int i = 1; i < m; ++i)
     path.arc_length(i) = path.arc_length(i - 1) + (pts.col(i) - pts.col(i - 1)).norm();
+  path.closed = path.length() > 0.0 && (pts.col(m - 1) - pts.col(0)).norm() < 1e-6;
   const int segments = m - 1;
   const int chunks = (segments + kChunk - 1) / kChunk;
   path.chunk_centre.resize(3, chunks);
@@ -213,7 +218,10 @@ const char* path_kind_name(PathKind kind) { return kind == PathKind::kArrival ? 
 Eigen::Vector3d ReferencePath::at(double s) const {
   const int m = size();
   if (!(s > 0.0)) return points.col(0);  // also NaN
-  if (s >= length()) return points.col(m - 1);
+  if (s >= length()) {
+    if (!closed) return points.col(m - 1);
+    s = std::fmod(s, length());
+  }
   // First vertex with arc length > s; the segment before it holds s.
   const double* begin = arc_length.data();
   const int i = static_cast<int>(std::upper_bound(begin, begin + m, s) - begin);

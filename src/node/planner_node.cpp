@@ -162,6 +162,10 @@ class PlannerNode {
         pnh_.param("reference/vertical_weight", sorts::PathReferenceModel::kPilotVerticalWeight));
     reference_->set_circuit_temperature(
         pnh_.param("reference/circuit_temperature_m", sorts::PathReferenceModel::kPilotCircuitTemperature));
+    reference_->set_circuit_rollout(
+        pnh_.param("reference/circuit_rollout_s", sorts::PathReferenceModel::kPilotCircuitRollout));
+    reference_->set_final_temperature(
+        pnh_.param("reference/final_temperature_m", sorts::PathReferenceModel::kPilotFinalTemperature));
 
     // Planner constants: ~config/planner and ~config/baseline (config/planner.yaml
     // loaded as rosparams under ~config, since ~planner names the planner kind);

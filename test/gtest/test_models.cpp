@@ -247,3 +247,150 @@ TEST(PathReferenceModel, AMissedLandingIsLedAroundTheCircuit) {
   EXPECT_THROW(phased.set_vertical_weight(0.0), std::invalid_argument);
   EXPECT_THROW(sorts::PathReferenceModel(d.paths, d.airport, 100.0, -1.0), std::invalid_argument);
 }
+
+// On short final the circuit leads on over the runway (it is a loop), so the
+// primitive p_r likes best from inside 700 m, on the glide path, flies on down
+// the centreline: wings level when lined up, a gentle correction (at most 7
+// deg of bank) from 30 m or 8 deg off. Held at the threshold point (the
+// circuit as an open path, as before #14's fix), p_r's walk waited there, and
+// from 150 m out and 30 m off it liked best a steep turn back towards that
+// point: aircraft broke their established run on short final and went round.
+TEST(PatternCircuit, OnShortFinalItLeadsOnDownTheRunway) {
+  const Defaults& d = defaults();
+  const int r26 = d.airport.runway_index("26");
+  const sorts::Runway& rwy = d.airport.runways[static_cast<size_t>(r26)];
+  const sorts::ReferencePath loop = sorts::pattern_circuit(d.airport, r26);
+  ASSERT_TRUE(loop.closed);
+  Eigen::Matrix3Xd pts = loop.points;
+  pts(2, pts.cols() - 1) += 0.01;  // 1 cm: an open path ending at the threshold
+  const auto held = sorts::ReferencePath::from_points(loop.kind, loop.runway, loop.direction, pts);
+  ASSERT_FALSE(held.closed);
+  const double course = std::atan2(rwy.direction().y(), rwy.direction().x());
+  const double w = sorts::PathReferenceModel::kPilotVerticalWeight;
+  auto best_of = [&](const sorts::ReferencePath& path, double along, double cross, double course_error_deg) {
+    sorts::Pose s;
+    const Eigen::Vector2d p = rwy.threshold - along * rwy.direction() + cross * rwy.pattern_normal();
+    s.position = {p.x(), p.y(), d.airport.field_elevation + 30.0 + along * std::tan(d.airport.landing.glide_path)};
+    s.heading = course + course_error_deg * kPi / 180.0;
+    sorts::SuccessorTrajectories fan;
+    d.library.place_all(s, fan);
+    Eigen::ArrayXd dist(d.library.size());
+    sorts::mean_aligned_distances(path, fan, dist, w);
+    int best = 0;
+    dist.minCoeff(&best);
+    return d.library.spec(best);
+  };
+  const double deg = kPi / 180.0;
+  for (double along : {700.0, 500.0, 300.0, 150.0}) {
+    EXPECT_LT(std::abs(best_of(loop, along, 0.0, 0.0).bank), 0.1 * deg) << along << " m out";
+    for (double cross : {0.0, 30.0, -30.0}) {
+      for (double ce : {0.0, 8.0, -8.0}) {
+        EXPECT_LT(std::abs(best_of(loop, along, cross, ce).bank), 7.5 * deg) << along << " m out, " << cross << " m off, " << ce << " deg";
+      }
+    }
+  }
+  EXPECT_GT(std::abs(best_of(held, 150.0, 30.0, 0.0).bank), 14.0 * deg);
+}
+
+// While the circuit guides, p_r scores each primitive as it is flown: for the
+// decision period (10 s), then rolled out wings level. 785 m out, 89 m to the
+// right of the centreline of 26 and parallel to it, the aircraft must be in
+// the funnel (50 m) by 402 m out: whole 20 s primitives make the gentle 2 deg
+// bank (on the centreline at their end) the best, the one that gets there too
+// late once only 10 s of it are flown; rolled out, p_r prefers the firm 7 deg
+// correction. Away from the runway (the arrival path guides) the roll-out
+// changes nothing.
+TEST(PathReferenceModel, NearTheRunwayPrimitivesAreScoredAsFlownThenRolledOut) {
+  const Defaults& d = defaults();
+  const int r26 = d.airport.runway_index("26");
+  const int idx = d.paths.index(sorts::PathKind::kArrival, r26, d.airport.entry_index("SE"));
+  ASSERT_GE(idx, 0);
+  const sorts::Runway& rwy = d.airport.runways[static_cast<size_t>(r26)];
+  const Eigen::Vector2d left(-rwy.direction().y(), rwy.direction().x());
+  sorts::AgentKey key;
+  key.id = 3;
+  key.goal_runway = r26;
+  auto model = [&](double rollout) {
+    sorts::PathReferenceModel m(d.paths, d.airport);
+    m.set_vertical_weight(sorts::PathReferenceModel::kPilotVerticalWeight);
+    m.set_circuit_temperature(sorts::PathReferenceModel::kPilotCircuitTemperature);
+    m.set_circuit_rollout(rollout);
+    m.set_agent_path(key.id, idx);
+    return m;
+  };
+  const sorts::PathReferenceModel whole = model(0.0), flown = model(sorts::PathReferenceModel::kPilotCircuitRollout);
+  EXPECT_DOUBLE_EQ(flown.circuit_rollout(), 10.0);
+  auto best_bank_deg = [&](const sorts::PathReferenceModel& m, const sorts::Pose& s) {
+    sorts::SuccessorTrajectories succ;
+    d.library.place_all(s, succ);
+    Eigen::ArrayXd pr(d.library.size());
+    m.distribution(key, s, succ, pr);
+    int best = 0;
+    pr.maxCoeff(&best);
+    return d.library.spec(best).bank * 180.0 / kPi;
+  };
+  sorts::Pose s;
+  const Eigen::Vector2d p = rwy.threshold - 785.0 * rwy.direction() - 89.0 * left;
+  s.position = {p.x(), p.y(), d.airport.field_elevation + 74.0};
+  s.heading = std::atan2(rwy.direction().y(), rwy.direction().x());
+  ASSERT_NE(flown.guiding_path(key, s.position)->direction, d.paths.path(idx).direction);  // the circuit
+  EXPECT_NEAR(best_bank_deg(whole, s), 2.0, 0.1);  // left, towards the centreline
+  EXPECT_NEAR(best_bank_deg(flown, s), 7.0, 0.1);
+  // On the arrival path far out: the same distribution either way.
+  const sorts::Pose far = pose_on(d.paths.path(idx), 0.3 * d.paths.path(idx).length());
+  ASSERT_EQ(flown.guiding_path(key, far.position), &d.paths.path(idx));
+  sorts::SuccessorTrajectories succ;
+  d.library.place_all(far, succ);
+  Eigen::ArrayXd a(d.library.size()), b(d.library.size());
+  whole.distribution(key, far, succ, a);
+  flown.distribution(key, far, succ, b);
+  EXPECT_LT((a - b).abs().maxCoeff(), 1e-15);
+  sorts::PathReferenceModel m(d.paths, d.airport);
+  EXPECT_THROW(m.set_circuit_rollout(-1.0), std::invalid_argument);
+  EXPECT_THROW(m.set_circuit_rollout(std::nan("")), std::invalid_argument);
+}
+
+// On final (within 250 m of the circuit's straight final) p_r's kernel is the
+// final temperature; on base, before the turn onto final, the circuit's.
+TEST(PathReferenceModel, OnFinalTheKernelIsSharper) {
+  const Defaults& d = defaults();
+  const int r26 = d.airport.runway_index("26");
+  const int idx = d.paths.index(sorts::PathKind::kArrival, r26, d.airport.entry_index("SE"));
+  ASSERT_GE(idx, 0);
+  const sorts::Runway& rwy = d.airport.runways[static_cast<size_t>(r26)];
+  const Eigen::Vector2d left(-rwy.direction().y(), rwy.direction().x());
+  const double course = std::atan2(rwy.direction().y(), rwy.direction().x());
+  sorts::AgentKey key;
+  key.id = 3;
+  key.goal_runway = r26;
+  sorts::PathReferenceModel plain(d.paths, d.airport), sharp(d.paths, d.airport);
+  for (sorts::PathReferenceModel* m : {&plain, &sharp}) {
+    m->set_circuit_temperature(50.0);
+    m->set_agent_path(key.id, idx);
+  }
+  EXPECT_DOUBLE_EQ(plain.final_temperature(), 50.0);  // unset: the circuit's
+  sharp.set_final_temperature(25.0);
+  EXPECT_DOUBLE_EQ(sharp.final_temperature(), 25.0);
+  auto top = [&](const sorts::PathReferenceModel& m, const sorts::Pose& s) {
+    sorts::SuccessorTrajectories succ;
+    d.library.place_all(s, succ);
+    Eigen::ArrayXd pr(d.library.size());
+    m.distribution(key, s, succ, pr);
+    return pr;
+  };
+  sorts::Pose final_pose, base_pose;
+  const Eigen::Vector2d f = rwy.threshold - 1000.0 * rwy.direction() + 40.0 * left;
+  final_pose.position = {f.x(), f.y(), d.airport.field_elevation + 30.0 + 1000.0 * std::tan(d.airport.landing.glide_path)};
+  final_pose.heading = course;
+  const Eigen::Vector2d b = rwy.threshold - 2100.0 * rwy.direction() + 900.0 * rwy.pattern_normal();
+  base_pose.position = {b.x(), b.y(), d.airport.field_elevation + 200.0};
+  base_pose.heading = std::atan2(-rwy.pattern_normal().y(), -rwy.pattern_normal().x());  // towards the centreline
+  ASSERT_EQ(sharp.guiding_path(key, base_pose.position)->direction, -1);  // the circuit guides both
+  ASSERT_EQ(sharp.guiding_path(key, final_pose.position)->direction, -1);
+  const Eigen::ArrayXd a = top(plain, final_pose), c = top(sharp, final_pose);
+  int best = 0;
+  a.maxCoeff(&best);
+  EXPECT_GT(c(best), 1.5 * a(best));  // the same best primitive, far likelier
+  EXPECT_LT((top(plain, base_pose) - top(sharp, base_pose)).abs().maxCoeff(), 1e-15);
+  EXPECT_THROW(sharp.set_final_temperature(0.0), std::invalid_argument);
+}

@@ -88,6 +88,46 @@ TEST(ReferencePath, PointAtArcLengthIsClamped) {
   EXPECT_TRUE(p.at(1e9).isApprox(Eigen::Vector3d(1000, 0, 700)));
 }
 
+// A loop (its last point is its first, like a runway's pattern circuit) goes
+// round again past its end, in at() and in the in-step walk that feeds p_r
+// (fast path and definition alike); an open path stays held at its end.
+TEST(ReferencePath, AClosedPathGoesRoundAgain) {
+  Eigen::Matrix3Xd square(3, 5);
+  square << 0, 1000, 1000, 0, 0,
+            0, 0, 1000, 1000, 0,
+            500, 500, 500, 500, 500;
+  const auto loop = sorts::ReferencePath::from_points(sorts::PathKind::kArrival, 0, -1, square);
+  const auto open = sorts::ReferencePath::from_points(sorts::PathKind::kArrival, 0, -1, square.leftCols(4));
+  EXPECT_TRUE(loop.closed);
+  EXPECT_FALSE(open.closed);
+  EXPECT_DOUBLE_EQ(loop.length(), 4000.0);
+  EXPECT_TRUE(loop.at(4250.0).isApprox(Eigen::Vector3d(250, 0, 500)));
+  EXPECT_TRUE(loop.at(9100.0).isApprox(Eigen::Vector3d(1000, 100, 500)));  // twice round, then 1100 m
+  EXPECT_TRUE(open.at(1e9).isApprox(Eigen::Vector3d(0, 1000, 500)));
+  // Down the last leg and on along the first: on the loop all the way.
+  Eigen::Matrix3Xd on(3, 5);
+  on << 0, 0, 0, 100, 200,
+        200, 100, 0, 0, 0,
+        500, 500, 500, 500, 500;
+  EXPECT_NEAR(sorts::mean_aligned_distance(loop, on), 0.0, 1e-9);
+  const auto held = sorts::ReferencePath::from_points(sorts::PathKind::kArrival, 0, -1, square.rightCols(2));
+  EXPECT_NEAR(sorts::mean_aligned_distance(held, on), (100.0 + 200.0) / 5, 1e-9);  // held at (0, 0)
+  // Every primitive from near the loop's end: the fast path is the definition.
+  const sorts::PrimitiveLibrary lib(sorts::load_primitive_config(kSourceDir + "/config/primitives.yaml"));
+  sorts::Pose pose;
+  pose.position = {30.0, 150.0, 520.0};
+  pose.heading = -1.4;
+  sorts::SuccessorTrajectories fan, copy;
+  lib.place_all(pose, fan);
+  copy.x = fan.x;
+  copy.y = fan.y;
+  copy.z = fan.z;
+  Eigen::ArrayXd fast(lib.size()), slow(lib.size());
+  sorts::mean_aligned_distances(loop, fan, fast, 4.0);
+  sorts::mean_aligned_distances(loop, copy, slow, 4.0);
+  EXPECT_LT((fast - slow).abs().maxCoeff(), 1e-9);
+}
+
 TEST(ReferencePath, ClosestPointIsExact) {
   const auto set = fixture();
   const auto& p = *set.find(sorts::PathKind::kArrival, 0, kbtp().entry_index("N"));
