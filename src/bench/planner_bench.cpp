@@ -239,6 +239,8 @@ int main(int argc, char** argv) {
     sorts::PathReferenceModel real_reference(paths, airport);
     real_reference.set_vertical_weight(sorts::PathReferenceModel::kPilotVerticalWeight);
     real_reference.set_circuit_temperature(sorts::PathReferenceModel::kPilotCircuitTemperature);
+    real_reference.set_circuit_rollout(sorts::PathReferenceModel::kPilotCircuitRollout);
+    real_reference.set_final_temperature(sorts::PathReferenceModel::kPilotFinalTemperature);
 
     // ROS master and intent service: use running ones, else start them.
     std::vector<Child> children;
