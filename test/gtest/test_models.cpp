@@ -38,6 +38,43 @@ sorts::Pose pose_on(const sorts::ReferencePath& path, double s) {
   return p;
 }
 
+// Runway 26's final, for an aircraft from the SE whose arrival path is assigned.
+struct Final26 {
+  const Defaults& d = defaults();
+  const int runway = d.airport.runway_index("26");
+  const int path = d.paths.index(sorts::PathKind::kArrival, runway, d.airport.entry_index("SE"));
+  const sorts::Runway& rwy = d.airport.runways[static_cast<size_t>(runway)];
+  const Eigen::Vector2d left{-rwy.direction().y(), rwy.direction().x()};  // of the landing direction
+  const double course = std::atan2(rwy.direction().y(), rwy.direction().x());
+  sorts::AgentKey key;
+  Final26() {
+    key.id = 3;
+    key.goal_runway = runway;
+  }
+  sorts::PathReferenceModel model() const {
+    sorts::PathReferenceModel m(d.paths, d.airport);
+    m.set_vertical_weight(sorts::PathReferenceModel::kPilotVerticalWeight);
+    m.set_circuit_temperature(sorts::PathReferenceModel::kPilotCircuitTemperature);
+    m.set_agent_path(key.id, path);
+    return m;
+  }
+  // `along` m before the threshold, `cross` m left of the centreline, `height` m above the field, on the runway heading.
+  sorts::Pose pose(double along, double cross, double height) const {
+    sorts::Pose s;
+    const Eigen::Vector2d p = rwy.threshold - along * rwy.direction() + cross * left;
+    s.position = {p.x(), p.y(), d.airport.field_elevation + height};
+    s.heading = course;
+    return s;
+  }
+  Eigen::ArrayXd p_r(const sorts::PathReferenceModel& m, const sorts::Pose& s) const {
+    sorts::SuccessorTrajectories succ;
+    d.library.place_all(s, succ);
+    Eigen::ArrayXd pr(d.library.size());
+    m.distribution(key, s, succ, pr);
+    return pr;
+  }
+};
+
 }  // namespace
 
 TEST(CostMapValueModel, IsTheCostMapLookup) {
@@ -301,96 +338,49 @@ TEST(PatternCircuit, OnShortFinalItLeadsOnDownTheRunway) {
 // correction. Away from the runway (the arrival path guides) the roll-out
 // changes nothing.
 TEST(PathReferenceModel, NearTheRunwayPrimitivesAreScoredAsFlownThenRolledOut) {
-  const Defaults& d = defaults();
-  const int r26 = d.airport.runway_index("26");
-  const int idx = d.paths.index(sorts::PathKind::kArrival, r26, d.airport.entry_index("SE"));
-  ASSERT_GE(idx, 0);
-  const sorts::Runway& rwy = d.airport.runways[static_cast<size_t>(r26)];
-  const Eigen::Vector2d left(-rwy.direction().y(), rwy.direction().x());
-  sorts::AgentKey key;
-  key.id = 3;
-  key.goal_runway = r26;
-  auto model = [&](double rollout) {
-    sorts::PathReferenceModel m(d.paths, d.airport);
-    m.set_vertical_weight(sorts::PathReferenceModel::kPilotVerticalWeight);
-    m.set_circuit_temperature(sorts::PathReferenceModel::kPilotCircuitTemperature);
-    m.set_circuit_rollout(rollout);
-    m.set_agent_path(key.id, idx);
-    return m;
-  };
-  const sorts::PathReferenceModel whole = model(0.0), flown = model(sorts::PathReferenceModel::kPilotCircuitRollout);
+  const Final26 f;
+  ASSERT_GE(f.path, 0);
+  sorts::PathReferenceModel whole = f.model(), flown = f.model();
+  flown.set_circuit_rollout(sorts::PathReferenceModel::kPilotCircuitRollout);
   EXPECT_DOUBLE_EQ(flown.circuit_rollout(), 10.0);
+  EXPECT_DOUBLE_EQ(whole.circuit_rollout(), 0.0);  // the model's default: whole primitives
   auto best_bank_deg = [&](const sorts::PathReferenceModel& m, const sorts::Pose& s) {
-    sorts::SuccessorTrajectories succ;
-    d.library.place_all(s, succ);
-    Eigen::ArrayXd pr(d.library.size());
-    m.distribution(key, s, succ, pr);
     int best = 0;
-    pr.maxCoeff(&best);
-    return d.library.spec(best).bank * 180.0 / kPi;
+    f.p_r(m, s).maxCoeff(&best);
+    return f.d.library.spec(best).bank * 180.0 / kPi;
   };
-  sorts::Pose s;
-  const Eigen::Vector2d p = rwy.threshold - 785.0 * rwy.direction() - 89.0 * left;
-  s.position = {p.x(), p.y(), d.airport.field_elevation + 74.0};
-  s.heading = std::atan2(rwy.direction().y(), rwy.direction().x());
-  ASSERT_NE(flown.guiding_path(key, s.position)->direction, d.paths.path(idx).direction);  // the circuit
+  const sorts::Pose s = f.pose(785.0, -89.0, 74.0);
+  ASSERT_EQ(flown.guiding_path(f.key, s.position)->direction, -1);  // the circuit
   EXPECT_NEAR(best_bank_deg(whole, s), 2.0, 0.1);  // left, towards the centreline
   EXPECT_NEAR(best_bank_deg(flown, s), 7.0, 0.1);
   // On the arrival path far out: the same distribution either way.
-  const sorts::Pose far = pose_on(d.paths.path(idx), 0.3 * d.paths.path(idx).length());
-  ASSERT_EQ(flown.guiding_path(key, far.position), &d.paths.path(idx));
-  sorts::SuccessorTrajectories succ;
-  d.library.place_all(far, succ);
-  Eigen::ArrayXd a(d.library.size()), b(d.library.size());
-  whole.distribution(key, far, succ, a);
-  flown.distribution(key, far, succ, b);
-  EXPECT_LT((a - b).abs().maxCoeff(), 1e-15);
-  sorts::PathReferenceModel m(d.paths, d.airport);
-  EXPECT_THROW(m.set_circuit_rollout(-1.0), std::invalid_argument);
-  EXPECT_THROW(m.set_circuit_rollout(std::nan("")), std::invalid_argument);
+  const sorts::Pose far = pose_on(f.d.paths.path(f.path), 0.3 * f.d.paths.path(f.path).length());
+  ASSERT_EQ(flown.guiding_path(f.key, far.position), &f.d.paths.path(f.path));
+  EXPECT_LT((f.p_r(whole, far) - f.p_r(flown, far)).abs().maxCoeff(), 1e-15);
+  EXPECT_THROW(whole.set_circuit_rollout(-1.0), std::invalid_argument);
+  EXPECT_THROW(whole.set_circuit_rollout(std::nan("")), std::invalid_argument);
 }
 
 // On final (within 250 m of the circuit's straight final) p_r's kernel is the
 // final temperature; on base, before the turn onto final, the circuit's.
 TEST(PathReferenceModel, OnFinalTheKernelIsSharper) {
-  const Defaults& d = defaults();
-  const int r26 = d.airport.runway_index("26");
-  const int idx = d.paths.index(sorts::PathKind::kArrival, r26, d.airport.entry_index("SE"));
-  ASSERT_GE(idx, 0);
-  const sorts::Runway& rwy = d.airport.runways[static_cast<size_t>(r26)];
-  const Eigen::Vector2d left(-rwy.direction().y(), rwy.direction().x());
-  const double course = std::atan2(rwy.direction().y(), rwy.direction().x());
-  sorts::AgentKey key;
-  key.id = 3;
-  key.goal_runway = r26;
-  sorts::PathReferenceModel plain(d.paths, d.airport), sharp(d.paths, d.airport);
-  for (sorts::PathReferenceModel* m : {&plain, &sharp}) {
-    m->set_circuit_temperature(50.0);
-    m->set_agent_path(key.id, idx);
-  }
-  EXPECT_DOUBLE_EQ(plain.final_temperature(), 50.0);  // unset: the circuit's
+  const Final26 f;
+  ASSERT_GE(f.path, 0);
+  sorts::PathReferenceModel plain = f.model(), sharp = f.model();
+  EXPECT_DOUBLE_EQ(plain.final_temperature(), plain.circuit_temperature());  // unset: the circuit's
   sharp.set_final_temperature(25.0);
   EXPECT_DOUBLE_EQ(sharp.final_temperature(), 25.0);
-  auto top = [&](const sorts::PathReferenceModel& m, const sorts::Pose& s) {
-    sorts::SuccessorTrajectories succ;
-    d.library.place_all(s, succ);
-    Eigen::ArrayXd pr(d.library.size());
-    m.distribution(key, s, succ, pr);
-    return pr;
-  };
-  sorts::Pose final_pose, base_pose;
-  const Eigen::Vector2d f = rwy.threshold - 1000.0 * rwy.direction() + 40.0 * left;
-  final_pose.position = {f.x(), f.y(), d.airport.field_elevation + 30.0 + 1000.0 * std::tan(d.airport.landing.glide_path)};
-  final_pose.heading = course;
-  const Eigen::Vector2d b = rwy.threshold - 2100.0 * rwy.direction() + 900.0 * rwy.pattern_normal();
-  base_pose.position = {b.x(), b.y(), d.airport.field_elevation + 200.0};
-  base_pose.heading = std::atan2(-rwy.pattern_normal().y(), -rwy.pattern_normal().x());  // towards the centreline
-  ASSERT_EQ(sharp.guiding_path(key, base_pose.position)->direction, -1);  // the circuit guides both
-  ASSERT_EQ(sharp.guiding_path(key, final_pose.position)->direction, -1);
-  const Eigen::ArrayXd a = top(plain, final_pose), c = top(sharp, final_pose);
+  const sorts::Pose on_final = f.pose(1000.0, 40.0, 30.0 + 1000.0 * std::tan(f.d.airport.landing.glide_path));
+  const Eigen::Vector2d b = f.rwy.threshold - 2100.0 * f.rwy.direction() + 900.0 * f.rwy.pattern_normal();
+  sorts::Pose on_base;
+  on_base.position = {b.x(), b.y(), f.d.airport.field_elevation + 200.0};
+  on_base.heading = std::atan2(-f.rwy.pattern_normal().y(), -f.rwy.pattern_normal().x());  // towards the centreline
+  ASSERT_EQ(sharp.guiding_path(f.key, on_base.position)->direction, -1);  // the circuit guides both
+  ASSERT_EQ(sharp.guiding_path(f.key, on_final.position)->direction, -1);
+  const Eigen::ArrayXd a = f.p_r(plain, on_final), c = f.p_r(sharp, on_final);
   int best = 0;
   a.maxCoeff(&best);
   EXPECT_GT(c(best), 1.5 * a(best));  // the same best primitive, far likelier
-  EXPECT_LT((top(plain, base_pose) - top(sharp, base_pose)).abs().maxCoeff(), 1e-15);
+  EXPECT_LT((f.p_r(plain, on_base) - f.p_r(sharp, on_base)).abs().maxCoeff(), 1e-15);
   EXPECT_THROW(sharp.set_final_temperature(0.0), std::invalid_argument);
 }
