@@ -27,4 +27,11 @@ constexpr double kTurnRadius = 350.0;  // [m] of the circuit's turns
 // runway index, std::invalid_argument for a non-positive spacing.
 ReferencePath pattern_circuit(const Airport& airport, int runway, double spacing = 50.0);
 
+// Where the circuit's legs lie along it, for callers that treat the final
+// apart (the reference model's kernel on final): the straight final it ends
+// with [m] (base extension plus one turn radius, to the threshold), and the
+// level touchdown zone it starts with [m] (past the threshold).
+double circuit_final_length(const Airport& airport);
+double circuit_touchdown_length(const Airport& airport, int runway);
+
 }  // namespace sorts

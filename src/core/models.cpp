@@ -25,10 +25,8 @@ PathReferenceModel::PathReferenceModel(const ReferencePathSet& paths, const Airp
   }
   for (int r = 0; r < static_cast<int>(airport.runways.size()); ++r) {
     circuits_.push_back(pattern_circuit(airport, r));
-    // pattern_circuit: a straight final of base_extension + one turn radius,
-    // and the level touchdown zone after the threshold.
-    final_from_.push_back(circuits_.back().length() - (airport.pattern.base_extension + kTurnRadius));
-    touchdown_to_.push_back(airport.landing.past_threshold_max);
+    final_from_.push_back(circuits_.back().length() - circuit_final_length(airport));
+    touchdown_to_.push_back(circuit_touchdown_length(airport, r));
   }
 }
 
@@ -150,9 +148,13 @@ void PathReferenceModel::distribution(const AgentKey& agent, const Pose& start, 
     int cut = 1;  // the first sample at or after the roll-out time (at least the second)
     while (cut < cols - 1 && lib.sample_time(cut) < circuit_rollout_ - 1e-9) ++cut;
     if (cut < cols - 1) {
-      rolled_.x = succ.x;
-      rolled_.y = succ.y;
-      rolled_.z = succ.z;
+      // Only the samples up to the cut are the primitive's; the rest are written below.
+      rolled_.x.resize(succ.x.rows(), cols);
+      rolled_.y.resize(succ.y.rows(), cols);
+      rolled_.z.resize(succ.z.rows(), cols);
+      rolled_.x.leftCols(cut + 1) = succ.x.leftCols(cut + 1);
+      rolled_.y.leftCols(cut + 1) = succ.y.leftCols(cut + 1);
+      rolled_.z.leftCols(cut + 1) = succ.z.leftCols(cut + 1);
       rolled_.placed_from = succ.placed_from;
       for (int k = cut + 1; k < cols; ++k) {
         const double steps = k - cut;

@@ -8,6 +8,13 @@
 
 namespace sorts {
 
+double circuit_final_length(const Airport& airport) { return airport.pattern.base_extension + kTurnRadius; }
+
+double circuit_touchdown_length(const Airport& airport, int runway) {
+  const double crosswind_turn = airport.runways.at(static_cast<size_t>(runway)).length + 300.0;
+  return std::min(airport.landing.past_threshold_max, 0.5 * crosswind_turn);
+}
+
 ReferencePath pattern_circuit(const Airport& airport, int runway, double spacing) {
   if (runway < 0 || runway >= static_cast<int>(airport.runways.size())) {
     throw std::out_of_range("pattern_circuit: runway index " + std::to_string(runway) + " out of range");
@@ -16,7 +23,7 @@ ReferencePath pattern_circuit(const Airport& airport, int runway, double spacing
   const Runway& rwy = airport.runways[static_cast<size_t>(runway)];
   const Eigen::Vector2d d = rwy.direction(), n = rwy.pattern_normal(), t = rwy.threshold;
   const double field = airport.field_elevation, pattern = airport.pattern_altitude_msl();
-  const double offset = airport.pattern.downwind_offset, base = airport.pattern.base_extension;
+  const double offset = airport.pattern.downwind_offset;
   // The glide path's height at the threshold and at the base turn: on the
   // landing definition's glide path plus half its band above it.
   const double above = 0.5 * airport.landing.above_glide_path;
@@ -27,7 +34,7 @@ ReferencePath pattern_circuit(const Airport& airport, int runway, double spacing
   // it where the landing definition still counts samples, then up the
   // upwind; it is never held at the threshold point, which taught p_r to
   // point the aircraft at it from the side instead of lining up (#14).
-  const double touchdown = std::min(airport.landing.past_threshold_max, 0.5 * crosswind_turn);
+  const double touchdown = circuit_touchdown_length(airport, runway);
   auto at = [&](double along, double side, double z) {
     const Eigen::Vector2d p = t + along * d + side * n;
     return Eigen::Vector3d(p.x(), p.y(), z);
@@ -36,7 +43,7 @@ ReferencePath pattern_circuit(const Airport& airport, int runway, double spacing
   // rounded turn onto final there is a straight final of base_extension plus
   // one turn radius, room to take out an overshoot of the turn before the
   // last 1/4 mile (which must be flown established) begins.
-  const double far = base + 2.0 * kTurnRadius;
+  const double far = circuit_final_length(airport) + kTurnRadius;
   const std::vector<Eigen::Vector3d> corners = {
       at(0.0, 0.0, field + above),                             // threshold
       at(touchdown, 0.0, field + above),                       // level over the touchdown zone
