@@ -34,9 +34,10 @@ planner:
   terrain_floor_angle_deg: 2.0
   terrain_corridor_angle_deg: 10.0
   terrain_threshold_height_m: 0.0 # the final approach floor over the threshold (pilots cross at about 50 ft);
-                                  # 0: from the field. On JSBSim (M = 2, 100 episodes) 15 m removed the 3
-                                  # ground contacts (2 crossings planned at 1 m); off until the point mass
-                                  # is measured with it too (README, "Self-play results")
+                                  # 0: from the field. The launch files' threshold_height:= overrides it,
+                                  # 15 with dynamics:=jsbsim: there (M = 2, 100 episodes) 15 m removed the 3
+                                  # ground contacts (2 crossings planned at 1 m); the point mass is not
+                                  # measured with it (README, "Self-play results")
   runway_margin_s: 0.0            # the tree keeps a runway occupied this much beyond airport.yaml's occupancy_s
                                   # (self_play / planner.launch runway_margin:=; 10 with dynamics:=jsbsim)
 

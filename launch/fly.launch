@@ -19,6 +19,7 @@
   <arg name="real_time_factor" default="1.0" doc="sim seconds per wall second"/>
   <arg name="dynamics" default="point_mass" doc="point_mass | jsbsim: what you fly (jsbsim: JSBSim's Cessna 172P)"/>
   <arg name="runway_margin" default="$(eval 10.0 if dynamics == 'jsbsim' else 0.0)" doc="a planner second pilot keeps the runway occupied this many seconds beyond the occupancy time"/>
+  <arg name="threshold_height" default="$(eval '15.0' if dynamics == 'jsbsim' else '')" doc="a planner second pilot plans no descent to cross the threshold lower than this [m] ('': planner_config's)"/>
   <arg name="terminal" default="" doc="launch-prefix opening a terminal for the keyboard node (empty: run it yourself)"/>
   <arg name="gamepad" default="true" doc="input:=joystick: read a gamepad with teleop_gamepad (false: another node publishes /joy)"/>
   <arg name="gamepad_device" default="" doc="its evdev device (empty: the first with X and Y axes)"/>
@@ -72,6 +73,7 @@
       <arg name="runway" value="$(arg runway)"/>
       <arg name="entry" value="$(arg second_pilot_entry)"/>
       <arg name="runway_margin" value="$(arg runway_margin)"/>
+      <arg name="threshold_height" value="$(arg threshold_height)"/>
     </include>
   </group>
 

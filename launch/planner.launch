@@ -16,6 +16,7 @@
   <arg name="budget_ms" default="0.0" doc="anytime wall-time limit per search [ms] (0: none)"/>
   <arg name="separation" default="500.0" doc="loss of separation below this horizontal distance [m]"/>
   <arg name="runway_margin" default="0.0" doc="the tree keeps a runway occupied this many seconds beyond airport.yaml's occupancy (what is flown lands a little sooner or later than planned)"/>
+  <arg name="threshold_height" default="" doc="the final approach floor's height over the threshold [m] (~config/planner/terrain_threshold_height_m); '': planner_config's"/>
   <arg name="separation_margin" default="100.0" doc="the planner keeps separation + this [m]: what it flies differs from the primitive it checked (tracking error, the others re-planning)"/>
   <arg name="intent_service" default="/intent/query"/>
   <arg name="intent_deadline_ms" default="500.0" doc="longest wait for one batched intent call"/>
@@ -47,6 +48,8 @@
       <param name="config/planner/max_wall_ms" value="$(arg budget_ms)"/>
       <param name="config/planner/separation_horizontal_m" value="$(eval separation + separation_margin)"/>
       <param name="config/planner/runway_margin_s" value="$(arg runway_margin)"/>
+      <param if="$(eval threshold_height != '')" name="config/planner/terrain_threshold_height_m"
+             value="$(arg threshold_height)"/>
       <param name="config/baseline/separation_horizontal_m" value="$(eval separation + separation_margin)"/>
       <param name="aircraft_id" value="$(arg aircraft_id)"/>
       <param name="planner" value="$(arg planner)"/>

@@ -28,6 +28,7 @@
   <arg name="departures" default="0.0" doc="share of the autonomous aircraft of random scenarios that depart (round(departures * agents), the highest ids): from the runway in use towards a random exit, ready to roll 60-420 s in"/>
   <arg name="dynamics" default="point_mass" doc="point_mass | jsbsim: the flight dynamics (recorded in config.json)"/>
   <arg name="runway_margin" default="$(eval 10.0 if dynamics == 'jsbsim' else 0.0)" doc="planners keep a runway occupied this many seconds beyond the occupancy time (JSBSim lands 1-2 s off the plan; recorded in config.json)"/>
+  <arg name="threshold_height" default="$(eval '15.0' if dynamics == 'jsbsim' else '')" doc="planners plan no descent to cross the threshold lower than this [m] (terrain_threshold_height_m; JSBSim: 15, which took its ground contacts out; '': planner_config's; recorded in config.json)"/>
   <arg name="compass" default="false" doc="random scenarios spawn at the 8 compass directions only"/>
   <arg name="max_episode_s" default="1200.0" doc="timeout per episode [sim s]"/>
   <arg name="decision_deadline" default="10.0" doc="wall seconds the simulator waits for each planner"/>
@@ -79,6 +80,7 @@
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
+    <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
   <include if="$(eval agents > 1)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="1"/>
@@ -92,6 +94,7 @@
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
+    <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
   <include if="$(eval agents > 2)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="2"/>
@@ -105,6 +108,7 @@
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
+    <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
   <include if="$(eval agents > 3)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="3"/>
@@ -118,6 +122,7 @@
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
+    <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
   <include if="$(eval agents > 4)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="4"/>
@@ -131,6 +136,7 @@
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
+    <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
   <include if="$(eval agents > 5)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="5"/>
@@ -144,6 +150,7 @@
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
+    <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
   <include if="$(eval agents > 6)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="6"/>
@@ -157,6 +164,7 @@
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
+    <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
   <include if="$(eval agents > 7)" file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="7"/>
@@ -170,6 +178,7 @@
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
+    <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
 
   <node pkg="sorts" type="episode_manager" name="episode_manager" output="screen" required="$(arg required)">

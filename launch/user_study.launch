@@ -32,6 +32,7 @@
   <arg name="decision_period" default="10.0" doc="sim seconds between the planners' decisions"/>
   <arg name="dynamics" default="point_mass" doc="point_mass | jsbsim: the flight dynamics every aircraft flies"/>
   <arg name="runway_margin" default="$(eval 10.0 if dynamics == 'jsbsim' else 0.0)" doc="the planners keep a runway occupied this many seconds beyond the occupancy time"/>
+  <arg name="threshold_height" default="$(eval '15.0' if dynamics == 'jsbsim' else '')" doc="the planners plan no descent to cross the threshold lower than this [m] ('': planner_config's)"/>
   <arg name="decision_deadline" default="10.0" doc="input:=pilot_model (lockstep): wall seconds to wait for each planner"/>
   <arg name="required" default="true" doc="the launch ends when the session is done"/>
   <arg name="person" value="$(eval input in ('keyboard', 'joystick'))"/>
@@ -69,6 +70,7 @@
     <arg name="runway" value="26"/>
     <arg name="separation" value="$(arg separation)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
+    <arg name="threshold_height" value="$(arg threshold_height)"/>
     <arg name="intent_deadline_ms" value="$(eval 1000.0 * decision_deadline)"/>
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
@@ -79,6 +81,7 @@
     <arg name="runway" value="26"/>
     <arg name="separation" value="$(arg separation)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
+    <arg name="threshold_height" value="$(arg threshold_height)"/>
     <arg name="intent_deadline_ms" value="$(eval 1000.0 * decision_deadline)"/>
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>

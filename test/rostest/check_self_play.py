@@ -15,7 +15,9 @@ row must name (the runway in use); ~departures: how many aircraft of each
 episode depart (their rows say task departure; "landed" means they left
 through their exit sector, after a take-off roll that began only when the
 runway was clear); ~dynamics: the flight dynamics config.json must record
-("": not checked), with ~runway_margin_s the planners' margin it records;
+("": not checked), with ~runway_margin_s the planners' margin and
+~terrain_threshold_height_m their final approach floor over the threshold
+that it records;
 ~timeout: wall seconds to wait."""
 import csv
 import json
@@ -54,6 +56,8 @@ class SelfPlay(unittest.TestCase):
                 config = json.load(f)
             self.assertEqual(config["dynamics"], dynamics)
             self.assertEqual(config["runway_margin_s"], float(rospy.get_param("~runway_margin_s", 0.0)))
+            self.assertEqual(config["terrain_threshold_height_m"],
+                             float(rospy.get_param("~terrain_threshold_height_m", 0.0)))
         with open(os.path.join(out, "episodes.csv"), newline="") as f:
             rows = list(csv.DictReader(f))
         self.assertEqual(len(rows), episodes * agents, "every aircraft of every episode has a row")
