@@ -88,6 +88,7 @@ add_library(sorts_core STATIC
   src/core/traffic_tracks.cpp
   src/core/separation.cpp
   src/core/terrain_clearance.cpp
+  src/core/pattern_speed.cpp
   src/core/search_tree.cpp
   src/core/mcts_planner.cpp
   src/core/baseline_planner.cpp
@@ -210,7 +211,8 @@ if(CATKIN_ENABLE_TESTING)
   # One gtest binary per file; every test may use the stand-in evaluators.
   foreach(t test_primitive_library test_airport test_reference_path test_cost_map test_models
             test_search_tree test_separation test_tcpa test_mcts_planner test_baseline_planner
-            test_planner_config test_landing test_traffic_tracks test_departure test_terrain_clearance)
+            test_planner_config test_landing test_traffic_tracks test_departure test_terrain_clearance
+            test_pattern_speed)
     catkin_add_gtest(${t} test/gtest/${t}.cpp)
     target_link_libraries(${t} sorts_standins sorts_core gtest_main)
     target_compile_definitions(${t} PRIVATE ${SORTS_TEST_DEFS})

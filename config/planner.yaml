@@ -38,6 +38,12 @@ planner:
                                   # 15 with dynamics:=jsbsim: there (M = 2, 100 episodes) 15 m removed the 3
                                   # ground contacts (2 crossings planned at 1 m); the point mass is not
                                   # measured with it (README, "Self-play results")
+  # Pattern speed (sorts/pattern_speed.h): within pattern_speed_radius_m of the airport reference point
+  # (the runway midpoint) an arrival plans no move faster than this, unless only faster moves stay clear
+  # (a C172 flies the pattern at 65-90 kt, its flaps only below 85 kt; AC 120-71B's stabilised approach:
+  # at most VREF + 20 kt). 0: off.
+  pattern_max_airspeed_kt: 0.0
+  pattern_speed_radius_m: 3000.0
   runway_margin_s: 0.0            # the tree keeps a runway occupied this much beyond airport.yaml's occupancy_s
                                   # (self_play / planner.launch runway_margin:=; 10 with dynamics:=jsbsim)
 

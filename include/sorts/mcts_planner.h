@@ -61,6 +61,7 @@
 #include "sorts/primitive_library.h"
 #include "sorts/search_tree.h"
 #include "sorts/separation.h"
+#include "sorts/pattern_speed.h"
 #include "sorts/terrain_clearance.h"
 #include "sorts/situation.h"
 #include "sorts/units.h"
@@ -99,6 +100,9 @@ struct PlannerConfig {
   // How low an arrival may go where (sorts/terrain_clearance.h): a move that
   // sinks below the floor is pruned like one that loses separation.
   TerrainClearance terrain;
+  // How fast the ego, arriving, may plan to fly near the field (sorts/pattern_speed.h):
+  // its faster moves are pruned there while a slower one stays clear. Off by default.
+  PatternSpeed pattern_speed;
   // Seconds the tree keeps a runway occupied beyond the airport's occupancy
   // time (the judge's): what is flown reaches the threshold a little sooner
   // or later than the primitives say. 0 for the point mass, which flies its
@@ -170,7 +174,7 @@ struct Decision {
   int nodes = 0;
   int leaves_evaluated = 0;            // nodes that got an intent prior
   int intent_calls = 0;
-  int root_pruned = 0;                 // ego actions removed for loss of separation
+  int root_pruned = 0;                 // ego actions removed (loss of separation, terrain, pattern speed)
   int max_depth = 0;
   long fcl_queries = 0;
   bool reused_tree = false;
@@ -216,6 +220,9 @@ class MctsPlanner {
   // Marks in conflict_ the successors_ (just placed for that agent) that
   // sink below the terrain floor of its runway; how many it marked.
   int prune_terrain_for(int situation_index);
+  // Marks the moves from `start` of tree agent `situation_index`, when it is
+  // the ego and arriving, that are faster than the pattern speed; how many.
+  int prune_pattern_speed_for(int situation_index, const Eigen::Vector3d& start);
   int create_child(int parent, int action);
   void evaluate_values(int node);
   // goal_value scaled by the established final the landing ends (goal_full_final).

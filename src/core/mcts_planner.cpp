@@ -66,6 +66,10 @@ void validate_config(const PlannerConfig& c) {
   if (!(c.terrain.corridor_angle >= 0.0 && c.terrain.corridor_angle < units::deg(45.0))) {
     bad("terrain_corridor_angle_deg must be in [0, 45)");
   }
+  if (!std::isfinite(c.pattern_speed.max_airspeed) || c.pattern_speed.max_airspeed < 0.0) {
+    bad("pattern_max_airspeed_kt must be >= 0 (0: off)");
+  }
+  if (!std::isfinite(c.pattern_speed.radius) || c.pattern_speed.radius <= 0.0) bad("pattern_speed_radius_m must be positive");
 }
 
 MctsPlanner::MctsPlanner(const PlannerConfig& config, const PrimitiveLibrary& library, const Airport& airport,
@@ -595,6 +599,14 @@ int MctsPlanner::prune_terrain_for(int situation_index) {
   return prune_terrain(airport_, a.goal_runway, config_.terrain, successors_, conflict_.data());
 }
 
+int MctsPlanner::prune_pattern_speed_for(int situation_index, const Eigen::Vector3d& start) {
+  // The ego's own flying only: the tree does not count on other pilots to
+  // keep to it (unlike the ground, which every aircraft keeps off).
+  const AgentInput& a = situation_->agents[static_cast<size_t>(situation_index)];
+  if (!a.is_ego || a.departing()) return 0;
+  return prune_pattern_speed(airport_, config_.pattern_speed, library_, start, conflict_.data());
+}
+
 void MctsPlanner::reprune_root() {
   const AgentNodeState& st = tree_.states(0)[0];
   library_.place_all(Pose{st.position, st.heading}, successors_);
@@ -602,6 +614,8 @@ void MctsPlanner::reprune_root() {
   build_obstacles(0, 0);
   const int conflicts = separation_.prune(st.position, successors_, obstacles_, conflict_.data()) +
                         prune_terrain_for(tree_agents_[0]);
+  // Never all of them: it leaves a slower move or nothing (sorts/pattern_speed.h).
+  prune_pattern_speed_for(tree_agents_[0], st.position);
   Edge* e = tree_.edges(0);
   for (int a = 0; a < library_.size(); ++a) e[a].pruned = conflict_[static_cast<size_t>(a)];
   if (conflicts == library_.size()) {
@@ -620,6 +634,7 @@ bool MctsPlanner::expand(int node) {
   build_obstacles(node, m);
   const int conflicts = separation_.prune(st.position, successors_, obstacles_, conflict_.data()) +
                         prune_terrain_for(tree_agents_[static_cast<size_t>(m)]);
+  prune_pattern_speed_for(tree_agents_[static_cast<size_t>(m)], st.position);  // leaves a move, as above
   tree_.expand(node);
   Edge* e = tree_.edges(node);
   const int A = library_.size();

@@ -112,6 +112,10 @@ PlannerConfig planner_config_from_yaml(const std::string& text, const std::strin
   k.number("terrain_corridor_angle_deg", &corridor_deg);
   c.terrain.floor_angle = units::deg(floor_deg);
   c.terrain.corridor_angle = units::deg(corridor_deg);
+  double pattern_kt = c.pattern_speed.max_airspeed / units::kKnotMps;
+  k.number("pattern_max_airspeed_kt", &pattern_kt);
+  c.pattern_speed.max_airspeed = units::knots(pattern_kt);
+  k.number("pattern_speed_radius_m", &c.pattern_speed.radius);
   k.finish();
   try {
     validate_config(c);

@@ -53,6 +53,8 @@ TEST(PlannerConfigYaml, CommittedFileHoldsTheDefaults) {
   EXPECT_NEAR(c.terrain.floor_angle, d.terrain.floor_angle, 1e-12);
   EXPECT_NEAR(c.terrain.corridor_angle, d.terrain.corridor_angle, 1e-12);
   EXPECT_EQ(c.terrain.threshold_height, d.terrain.threshold_height);
+  EXPECT_NEAR(c.pattern_speed.max_airspeed, d.pattern_speed.max_airspeed, 1e-9);
+  EXPECT_EQ(c.pattern_speed.radius, d.pattern_speed.radius);
   const sorts::BaselineConfig b = sorts::load_baseline_config(kFile);
   EXPECT_EQ(b.lambda, sorts::BaselineConfig{}.lambda);
   EXPECT_EQ(b.prune_separation, sorts::BaselineConfig{}.prune_separation);
@@ -68,6 +70,10 @@ TEST(PlannerConfigYaml, ReadsChoicesAndRosparamStyleMaps) {
   EXPECT_EQ(c.separation.vertical_band, 300.0);
   EXPECT_EQ(c.batch_size, 4);
   EXPECT_EQ(c.c1, 2.0);  // absent keys keep their defaults
+  const sorts::PlannerConfig p = sorts::planner_config_from_yaml("pattern_max_airspeed_kt: 85\n", "rosparam");
+  EXPECT_NEAR(p.pattern_speed.max_airspeed, 85.0 * 1852.0 / 3600.0, 1e-9);  // knots in the file, m/s inside
+  EXPECT_TRUE(p.pattern_speed.enabled());
+  EXPECT_FALSE(c.pattern_speed.enabled());
 }
 
 TEST(PlannerConfigYaml, BadFilesNameTheKey) {
@@ -79,6 +85,8 @@ TEST(PlannerConfigYaml, BadFilesNameTheKey) {
   expect_error("planner:\n  terrain_floor_angle_deg: 12\n", "terrain_floor_angle_deg must be in [0, 10)");
   expect_error("planner:\n  terrain_threshold_height_m: -5\n", "terrain_threshold_height_m must be in [0, terrain_clearance_m]");
   expect_error("planner:\n  terrain_threshold_height_m: 80\n", "terrain_threshold_height_m must be in [0, terrain_clearance_m]");
+  expect_error("planner:\n  pattern_max_airspeed_kt: -1\n", "pattern_max_airspeed_kt must be >= 0 (0: off)");
+  expect_error("planner:\n  pattern_speed_radius_m: 0\n", "pattern_speed_radius_m must be positive");
   expect_error("planner: [1, 2]\n", "'planner' is not a map");
   expect_error("planner:\n  c1: [\n", "not valid YAML");
   EXPECT_THROW(sorts::load_planner_config("/nonexistent/planner.yaml"), std::runtime_error);

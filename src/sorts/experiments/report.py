@@ -30,8 +30,9 @@ CALM_RUNWAY = "26"   # self_play.launch's default runway:=
 
 def condition(m):
     """The operating condition of a run, from its config (#16): its wind (or,
-    in calm air, a runway other than the default), its share of departures
-    and whether the planners saw traffic through ADS-B; CALM for the default."""
+    in calm air, a runway other than the default), its share of departures,
+    whether the planners saw traffic through ADS-B, the flight dynamics and
+    the planners' constants file when not the package's; CALM for the default."""
     parts = []
     if m.get("random_wind"):
         parts.append("random wind")
@@ -51,6 +52,10 @@ def condition(m):
                                                      100.0 * adsb.get("drop_probability", 0.0)))
     if m.get("dynamics", "point_mass") != "point_mass":
         parts.append("%s dynamics" % simulator.DYNAMICS_LABELS.get(m["dynamics"], m["dynamics"]))
+    if m.get("planner_config"):
+        # Another constants file than the package's (planner_config:=): the
+        # same condition flown by a planner tuned otherwise, e.g. a paired run.
+        parts.append("planner %s" % os.path.basename(m["planner_config"]))
     return ", ".join(parts) or CALM
 
 

@@ -42,7 +42,8 @@ CONFIG_KEYS = {"agents": None, "planner": None, "seed": None, "scenario": None, 
                "humans": 0, "human_profile": "average", "decision_period_s": 10.0,
                "planner_config": "", "wind_kt": 0.0, "wind_from_deg": 0.0, "gust_kt": 0.0, "random_wind": False,
                "adsb": False, "departures": 0.0, "dynamics": "point_mass",
-               "runway_margin_s": 0.0, "terrain_clearance_m": 0.0, "terrain_threshold_height_m": 0.0}
+               "runway_margin_s": 0.0, "terrain_clearance_m": 0.0, "terrain_threshold_height_m": 0.0,
+               "pattern_max_airspeed_kt": 0.0, "pattern_speed_radius_m": 3000.0}
 
 
 def read_rows(path, columns, numeric, integer):

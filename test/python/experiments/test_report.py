@@ -150,6 +150,20 @@ def test_a_calm_run_on_the_other_runway_says_which(tmp_path, run, kbtp):
     assert "| wind 080/10 |" in out.read_text()
 
 
+def test_a_run_with_another_planner_constants_file_says_which(tmp_path, run, kbtp):
+    # A paired run of the same episodes with planner_config:=FILE is not the default condition.
+    write_folder(tmp_path / "sweep_tuned" / "sorts_2", kbtp)
+    metrics = tmp_path / "sweep_tuned" / "sorts_2" / "metrics.json"
+    m = json.loads(metrics.read_text())
+    m.update(planner_config="/tmp/tuned/planner_speed.yaml")
+    metrics.write_text(json.dumps(m))
+    out = tmp_path / "report.md"
+    assert cli.main(["report", str(run), str(tmp_path / "sweep_tuned"), "--out", str(out)]) == 0
+    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in out.read_text().splitlines()
+            if line.startswith("| 2 ")]
+    assert [r[2] for r in rows] == ["calm, true state", "planner planner_speed.yaml"]
+
+
 def test_a_run_with_departures_says_so_and_how_they_left(tmp_path, run, kbtp):
     write_folder(tmp_path / "sweep_dep" / "sorts_2", kbtp)
     metrics = tmp_path / "sweep_dep" / "sorts_2" / "metrics.json"
