@@ -89,6 +89,7 @@ add_library(sorts_core STATIC
   src/core/separation.cpp
   src/core/terrain_clearance.cpp
   src/core/pattern_speed.cpp
+  src/core/field_crossing.cpp
   src/core/search_tree.cpp
   src/core/mcts_planner.cpp
   src/core/baseline_planner.cpp
@@ -170,7 +171,7 @@ target_compile_definitions(planner_bench PRIVATE SORTS_SOURCE_DIR="${PROJECT_SOU
 # Built into the devel space's Python package (for tests from the build tree)
 # and installed next to the rest of the `sorts` Python package.
 pybind11_add_module(_core src/python/bindings.cpp src/python/bindings_maps.cpp src/python/bindings_landing.cpp
-  src/python/bindings_departure.cpp)
+  src/python/bindings_departure.cpp src/python/bindings_field_crossing.cpp)
 target_link_libraries(_core PRIVATE sorts_core)
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
@@ -212,7 +213,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t test_primitive_library test_airport test_reference_path test_cost_map test_models
             test_search_tree test_separation test_tcpa test_mcts_planner test_baseline_planner
             test_planner_config test_landing test_traffic_tracks test_departure test_terrain_clearance
-            test_pattern_speed)
+            test_pattern_speed test_field_crossing)
     catkin_add_gtest(${t} test/gtest/${t}.cpp)
     target_link_libraries(${t} sorts_standins sorts_core gtest_main)
     target_compile_definitions(${t} PRIVATE ${SORTS_TEST_DEFS})

@@ -44,6 +44,12 @@ planner:
   # at most VREF + 20 kt). 0: off.
   pattern_max_airspeed_kt: 0.0
   pattern_speed_radius_m: 3000.0
+  # Crossing the field (sorts/field_crossing.h): the ego, arriving, plans no move that crosses the runway's
+  # extended centreline (more than 45 deg to it, from margin before the threshold to margin past the far end)
+  # lower than this above pattern altitude, unless no other move stays clear (AC 90-66C: cross 500 ft above
+  # pattern altitude: 152.4; the report's "crossed field low" is the same test). 0: off.
+  field_crossing_above_pattern_m: 0.0
+  field_crossing_margin_m: 500.0
   runway_margin_s: 0.0            # the tree keeps a runway occupied this much beyond airport.yaml's occupancy_s
                                   # (self_play / planner.launch runway_margin:=; 10 with dynamics:=jsbsim)
 

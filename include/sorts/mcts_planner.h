@@ -61,6 +61,7 @@
 #include "sorts/primitive_library.h"
 #include "sorts/search_tree.h"
 #include "sorts/separation.h"
+#include "sorts/field_crossing.h"
 #include "sorts/pattern_speed.h"
 #include "sorts/terrain_clearance.h"
 #include "sorts/situation.h"
@@ -103,6 +104,9 @@ struct PlannerConfig {
   // How fast the ego, arriving, may plan to fly near the field (sorts/pattern_speed.h):
   // its faster moves are pruned there while a slower one stays clear. Off by default.
   PatternSpeed pattern_speed;
+  // Where the ego, arriving, may cross the field (sorts/field_crossing.h):
+  // its moves that cross it low are pruned while another stays clear. Off by default.
+  FieldCrossing field_crossing;
   // Seconds the tree keeps a runway occupied beyond the airport's occupancy
   // time (the judge's): what is flown reaches the threshold a little sooner
   // or later than the primitives say. 0 for the point mass, which flies its
@@ -174,7 +178,7 @@ struct Decision {
   int nodes = 0;
   int leaves_evaluated = 0;            // nodes that got an intent prior
   int intent_calls = 0;
-  int root_pruned = 0;                 // ego actions removed (loss of separation, terrain, pattern speed)
+  int root_pruned = 0;                 // ego actions removed (separation, terrain, pattern speed, field crossing)
   int max_depth = 0;
   long fcl_queries = 0;
   bool reused_tree = false;
@@ -223,6 +227,8 @@ class MctsPlanner {
   // Marks the moves from `start` of tree agent `situation_index`, when it is
   // the ego and arriving, that are faster than the pattern speed; how many.
   int prune_pattern_speed_for(int situation_index, const Eigen::Vector3d& start);
+  // Likewise for its moves that cross the field low (successors_ placed from its pose).
+  int prune_field_crossings_for(int situation_index);
   int create_child(int parent, int action);
   void evaluate_values(int node);
   // goal_value scaled by the established final the landing ends (goal_full_final).

@@ -70,6 +70,10 @@ void validate_config(const PlannerConfig& c) {
     bad("pattern_max_airspeed_kt must be >= 0 (0: off)");
   }
   if (!std::isfinite(c.pattern_speed.radius) || c.pattern_speed.radius <= 0.0) bad("pattern_speed_radius_m must be positive");
+  if (!std::isfinite(c.field_crossing.min_height) || c.field_crossing.min_height < 0.0) {
+    bad("field_crossing_above_pattern_m must be >= 0 (0: off)");
+  }
+  if (!std::isfinite(c.field_crossing.margin) || c.field_crossing.margin < 0.0) bad("field_crossing_margin_m must be >= 0");
 }
 
 MctsPlanner::MctsPlanner(const PlannerConfig& config, const PrimitiveLibrary& library, const Airport& airport,
@@ -607,6 +611,12 @@ int MctsPlanner::prune_pattern_speed_for(int situation_index, const Eigen::Vecto
   return prune_pattern_speed(airport_, config_.pattern_speed, library_, start, conflict_.data());
 }
 
+int MctsPlanner::prune_field_crossings_for(int situation_index) {
+  const AgentInput& a = situation_->agents[static_cast<size_t>(situation_index)];
+  if (!a.is_ego || a.departing()) return 0;  // as the pattern speed: the ego's own flying
+  return prune_low_field_crossings(airport_, a.goal_runway, config_.field_crossing, successors_, conflict_.data());
+}
+
 void MctsPlanner::reprune_root() {
   const AgentNodeState& st = tree_.states(0)[0];
   library_.place_all(Pose{st.position, st.heading}, successors_);
@@ -614,8 +624,9 @@ void MctsPlanner::reprune_root() {
   build_obstacles(0, 0);
   const int conflicts = separation_.prune(st.position, successors_, obstacles_, conflict_.data()) +
                         prune_terrain_for(tree_agents_[0]);
-  // Never all of them: it leaves a slower move or nothing (sorts/pattern_speed.h).
+  // Never all of them: each leaves a move open or prunes nothing (sorts/pattern_speed.h, field_crossing.h).
   prune_pattern_speed_for(tree_agents_[0], st.position);
+  prune_field_crossings_for(tree_agents_[0]);
   Edge* e = tree_.edges(0);
   for (int a = 0; a < library_.size(); ++a) e[a].pruned = conflict_[static_cast<size_t>(a)];
   if (conflicts == library_.size()) {
@@ -634,7 +645,8 @@ bool MctsPlanner::expand(int node) {
   build_obstacles(node, m);
   const int conflicts = separation_.prune(st.position, successors_, obstacles_, conflict_.data()) +
                         prune_terrain_for(tree_agents_[static_cast<size_t>(m)]);
-  prune_pattern_speed_for(tree_agents_[static_cast<size_t>(m)], st.position);  // leaves a move, as above
+  prune_pattern_speed_for(tree_agents_[static_cast<size_t>(m)], st.position);  // each leaves a move, as above
+  prune_field_crossings_for(tree_agents_[static_cast<size_t>(m)]);
   tree_.expand(node);
   Edge* e = tree_.edges(node);
   const int A = library_.size();

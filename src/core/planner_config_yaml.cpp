@@ -116,6 +116,8 @@ PlannerConfig planner_config_from_yaml(const std::string& text, const std::strin
   k.number("pattern_max_airspeed_kt", &pattern_kt);
   c.pattern_speed.max_airspeed = units::knots(pattern_kt);
   k.number("pattern_speed_radius_m", &c.pattern_speed.radius);
+  k.number("field_crossing_above_pattern_m", &c.field_crossing.min_height);
+  k.number("field_crossing_margin_m", &c.field_crossing.margin);
   k.finish();
   try {
     validate_config(c);

@@ -16,6 +16,7 @@ namespace sorts {
 void bind_maps(py::module_& m);     // reference paths and cost map: bindings_maps.cpp
 void bind_landing(py::module_& m);  // the stabilised-approach landing: bindings_landing.cpp
 void bind_departure(py::module_& m);  // when a departure has left: bindings_departure.cpp
+void bind_field_crossing(py::module_& m);  // where an arrival may cross the field: bindings_field_crossing.cpp
 }  // namespace sorts
 using sorts::PrimitiveLibrary;
 
@@ -199,5 +200,6 @@ PYBIND11_MODULE(_core, m) {
 
   sorts::bind_landing(m);  // the stabilised-approach landing
   sorts::bind_departure(m);  // when a departure has left (registers DepartureCriteria)
+  sorts::bind_field_crossing(m);  // where an arrival may cross the field
   sorts::bind_maps(m);  // reference paths, cost map
 }

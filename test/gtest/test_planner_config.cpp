@@ -55,6 +55,8 @@ TEST(PlannerConfigYaml, CommittedFileHoldsTheDefaults) {
   EXPECT_EQ(c.terrain.threshold_height, d.terrain.threshold_height);
   EXPECT_NEAR(c.pattern_speed.max_airspeed, d.pattern_speed.max_airspeed, 1e-9);
   EXPECT_EQ(c.pattern_speed.radius, d.pattern_speed.radius);
+  EXPECT_EQ(c.field_crossing.min_height, d.field_crossing.min_height);
+  EXPECT_EQ(c.field_crossing.margin, d.field_crossing.margin);
   const sorts::BaselineConfig b = sorts::load_baseline_config(kFile);
   EXPECT_EQ(b.lambda, sorts::BaselineConfig{}.lambda);
   EXPECT_EQ(b.prune_separation, sorts::BaselineConfig{}.prune_separation);
@@ -87,6 +89,8 @@ TEST(PlannerConfigYaml, BadFilesNameTheKey) {
   expect_error("planner:\n  terrain_threshold_height_m: 80\n", "terrain_threshold_height_m must be in [0, terrain_clearance_m]");
   expect_error("planner:\n  pattern_max_airspeed_kt: -1\n", "pattern_max_airspeed_kt must be >= 0 (0: off)");
   expect_error("planner:\n  pattern_speed_radius_m: 0\n", "pattern_speed_radius_m must be positive");
+  expect_error("planner:\n  field_crossing_above_pattern_m: -1\n", "field_crossing_above_pattern_m must be >= 0 (0: off)");
+  expect_error("planner:\n  field_crossing_margin_m: -1\n", "field_crossing_margin_m must be >= 0");
   expect_error("planner: [1, 2]\n", "'planner' is not a map");
   expect_error("planner:\n  c1: [\n", "not valid YAML");
   EXPECT_THROW(sorts::load_planner_config("/nonexistent/planner.yaml"), std::runtime_error);

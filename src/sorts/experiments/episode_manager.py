@@ -104,7 +104,9 @@ class EpisodeManager:
                   "terrain_threshold_height_m": float(search.get("terrain_threshold_height_m", 0.0)),
                   # Their pattern speed near the field (0: off; folders from before it: off).
                   "pattern_max_airspeed_kt": float(search.get("pattern_max_airspeed_kt", 0.0)),
-                  "pattern_speed_radius_m": float(search.get("pattern_speed_radius_m", 3000.0))}
+                  "pattern_speed_radius_m": float(search.get("pattern_speed_radius_m", 3000.0)),
+                  # And where they may cross the field (0: anywhere).
+                  "field_crossing_above_pattern_m": float(search.get("field_crossing_above_pattern_m", 0.0))}
         if config["dynamics"] not in ("point_mass", "jsbsim"):
             # The simulator refuses it too, but it respawns: say so here and stop.
             raise ValueError("dynamics:=%s is not point_mass or jsbsim" % config["dynamics"])

@@ -43,7 +43,8 @@ CONFIG_KEYS = {"agents": None, "planner": None, "seed": None, "scenario": None, 
                "planner_config": "", "wind_kt": 0.0, "wind_from_deg": 0.0, "gust_kt": 0.0, "random_wind": False,
                "adsb": False, "departures": 0.0, "dynamics": "point_mass",
                "runway_margin_s": 0.0, "terrain_clearance_m": 0.0, "terrain_threshold_height_m": 0.0,
-               "pattern_max_airspeed_kt": 0.0, "pattern_speed_radius_m": 3000.0}
+               "pattern_max_airspeed_kt": 0.0, "pattern_speed_radius_m": 3000.0,
+               "field_crossing_above_pattern_m": 0.0}
 
 
 def read_rows(path, columns, numeric, integer):

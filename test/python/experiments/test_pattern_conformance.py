@@ -238,3 +238,25 @@ def test_the_real_arrivals_reference_row(kbtp, real_arrivals):
     # Measured against itself the distance would be 0: the polyline distance has no bias.
     a = real_arrivals[("NE", kbtp.runway_index("26"))]
     assert pc.real_distance_m(kbtp, a.xyz, a.judged) == pytest.approx(0.0, abs=1e-6)
+
+
+def test_the_planners_field_crossing_rule_is_the_reports_crossed_field_low(kbtp):
+    # sorts/field_crossing.h prunes what this module counts: the same steps,
+    # with its constants (500 ft above pattern altitude, 500 m beyond the ends, 45 deg).
+    from sorts import _core
+    rng = np.random.default_rng(7)
+    pat = kbtp.pattern_altitude_msl()
+    for r in (kbtp.runway_index("26"), kbtp.runway_index("08")):
+        agree = crossings = 0
+        for _ in range(3000):
+            # 1 s steps near the centreline, over the field and beyond its ends, around pattern altitude.
+            a = np.array([rng.uniform(-1500.0, 3000.0), rng.uniform(-60.0, 60.0), pat + rng.uniform(-100.0, 250.0)])
+            b = a + np.array([rng.uniform(-60.0, 60.0), rng.uniform(-120.0, 120.0), rng.uniform(-10.0, 10.0)])
+            python = len(pc.low_crossings(kbtp, r, np.array([a, b]))) == 1
+            cpp = _core.crosses_field_low(kbtp, r, pc.CROSSING_ABOVE_PATTERN_M, pc.CROSSING_MARGIN_M, *a, *b)
+            agree += python == cpp
+            crossings += cpp
+        assert agree == 3000
+        assert 100 < crossings < 2900  # both answers occur
+    with pytest.raises(IndexError):
+        _core.crosses_field_low(kbtp, 5, 152.4, 500.0, 0, 0, 0, 1, 1, 1)
