@@ -155,10 +155,9 @@ class EpisodeManager:
     @staticmethod
     def planner_config_name(path):
         """The planners' constants file as config.json records it: "" for
-        the package's config/planner.yaml, else its absolute path."""
-        if not path or os.path.realpath(path) == os.path.realpath(config_path("planner.yaml")):
-            return ""
-        return os.path.realpath(path)
+        the package's config/planner.yaml (or its installed copy), else its
+        absolute path."""
+        return results.planner_config_name(path, config_path("planner.yaml"))
 
     # ---- one episode -------------------------------------------------------------------
     def scenario(self, index):

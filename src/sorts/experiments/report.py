@@ -9,6 +9,7 @@ intervals (PNG) and every figure as JSON beside the markdown."""
 import json
 import os
 
+from sorts import paths
 from sorts.experiments import metrics
 from sorts.experiments import results as results_store
 from sorts.sim import simulator
@@ -52,10 +53,11 @@ def condition(m):
                                                      100.0 * adsb.get("drop_probability", 0.0)))
     if m.get("dynamics", "point_mass") != "point_mass":
         parts.append("%s dynamics" % simulator.DYNAMICS_LABELS.get(m["dynamics"], m["dynamics"]))
-    if m.get("planner_config"):
+    tuned = results_store.planner_config_name(m.get("planner_config") or "", paths.config_path("planner.yaml"))
+    if tuned:
         # Another constants file than the package's (planner_config:=): the
         # same condition flown by a planner tuned otherwise, e.g. a paired run.
-        parts.append("planner %s" % os.path.basename(m["planner_config"]))
+        parts.append("planner %s" % os.path.basename(tuned))
     return ", ".join(parts) or CALM
 
 

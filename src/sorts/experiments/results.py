@@ -46,6 +46,24 @@ CONFIG_KEYS = {"agents": None, "planner": None, "seed": None, "scenario": None, 
                "pattern_max_airspeed_kt": 0.0, "pattern_speed_radius_m": 3000.0,
                "field_crossing_above_pattern_m": 0.0}
 
+# The package's own planner constants, as roslaunch's $(find sorts) names
+# them in an installed workspace (config.json records "" for them).
+INSTALLED_PLANNER_CONFIG = os.path.join("share", "sorts", "config", "planner.yaml")
+
+
+def planner_config_name(path, package_file):
+    """How config.json records the planners' constants file `path`: "" for
+    the package's own (`package_file`, the config/planner.yaml the Python
+    side reads, or its installed copy that roslaunch finds), else the file's
+    absolute path. Folders written before the installed copy counted as the
+    package's recorded its path; this reads them alike."""
+    if not path:
+        return ""
+    real = os.path.realpath(path)
+    if real == os.path.realpath(package_file) or real.endswith(os.sep + INSTALLED_PLANNER_CONFIG):
+        return ""
+    return real
+
 
 def read_rows(path, columns, numeric, integer):
     """The parsed rows of a results CSV with exactly these columns; a file of
@@ -136,8 +154,13 @@ class ResultStore:
             return
         with open(path) as f:
             old = json.load(f)
-        diff = {k: (old.get(k, before), self.config.get(k, before)) for k, before in CONFIG_KEYS.items()
-                if old.get(k, before) != self.config.get(k, before)}
+        def recorded(config, k):
+            v = config.get(k, CONFIG_KEYS[k])
+            # An older folder may name the package's installed constants file.
+            return "" if k == "planner_config" and str(v).endswith(os.sep + INSTALLED_PLANNER_CONFIG) else v
+
+        diff = {k: (recorded(old, k), recorded(self.config, k)) for k in CONFIG_KEYS
+                if recorded(old, k) != recorded(self.config, k)}
         if diff:
             raise ValueError("%s holds a run with other arguments %s; resume with the same ones or use another "
                              "out folder" % (self.folder, diff))

@@ -131,3 +131,26 @@ def test_a_folder_from_before_departures_resumes_as_arrivals(tmp_path):
     assert m["departure_success_rate"]["value"] == pytest.approx(0.5)
     assert m["wrong_exit_rate"]["count"] == 1
     assert m["reference_error_km"]["value"] == pytest.approx(0.4)   # the arrival's only
+
+
+def test_the_packages_own_planner_constants_are_recorded_as_the_default(tmp_path):
+    """roslaunch names the installed copy of config/planner.yaml, the sweep's
+    Python the checkout's: both are the package's file, recorded as "", and a
+    folder that recorded the installed copy's path resumes as the default."""
+    checkout = tmp_path / "src" / "config" / "planner.yaml"
+    checkout.parent.mkdir(parents=True)
+    checkout.write_text("planner: {}\n")
+    installed = tmp_path / "ws" / "install" / "share" / "sorts" / "config" / "planner.yaml"
+    installed.parent.mkdir(parents=True)
+    installed.write_text("planner: {}\n")
+    tuned = tmp_path / "tuned.yaml"
+    tuned.write_text("planner: {c1: 1.0}\n")
+    assert results.planner_config_name("", str(checkout)) == ""
+    assert results.planner_config_name(str(checkout), str(checkout)) == ""
+    assert results.planner_config_name(str(installed), str(checkout)) == ""
+    assert results.planner_config_name(str(tuned), str(checkout)) == str(tuned.resolve())
+    folder = tmp_path / "run"
+    results.ResultStore(str(folder), dict(CONFIG, planner_config=str(installed))).add_episode(rows(0, ["success"]))
+    assert results.ResultStore(str(folder), dict(CONFIG, planner_config="")).done_episodes() == [0]
+    with pytest.raises(ValueError, match="other arguments"):
+        results.ResultStore(str(folder), dict(CONFIG, planner_config=str(tuned.resolve())))
