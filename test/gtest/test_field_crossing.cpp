@@ -110,6 +110,7 @@ TEST(FieldCrossing, ThePlannerDoesNotSendItsArrivalLowAcrossTheField) {
   for (int r = 0; r < 2; ++r) reference.set_runway_path(r, sorts::standin::approach_path(A(), r));
   sorts::PlannerConfig c;
   c.max_iterations = 300;
+  c.pattern_speed.max_airspeed = 0.0;  // only this rule prunes
   c.field_crossing = above_500ft();
   sorts::Situation s;
   sorts::AgentInput ego = northbound(300.0);

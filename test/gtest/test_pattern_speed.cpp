@@ -25,6 +25,12 @@ sorts::PatternSpeed limit_85kt() {
   return s;
 }
 
+sorts::PatternSpeed off() {
+  sorts::PatternSpeed s;
+  s.max_airspeed = 0.0;
+  return s;
+}
+
 // `from_midpoint` m south of the runway midpoint (the reference point), at pattern altitude.
 Eigen::Vector3d south_of_field(double from_midpoint) {
   return {A().reference_point.x(), A().reference_point.y() - from_midpoint, A().pattern_altitude_msl()};
@@ -37,6 +43,11 @@ int fast_primitives(double max_airspeed) {
 }
 
 }  // namespace
+
+TEST(PatternSpeed, OnByDefaultAt85Knots) {
+  EXPECT_NEAR(sorts::PatternSpeed{}.max_airspeed, u::knots(85.0), 1e-12);
+  EXPECT_TRUE(sorts::PlannerConfig{}.pattern_speed.enabled());
+}
 
 TEST(PatternSpeed, NearTheFieldTheFastMovesAreMarked) {
   const sorts::PatternSpeed s = limit_85kt();
@@ -53,7 +64,7 @@ TEST(PatternSpeed, AwayFromTheFieldOrOffNothingIsMarked) {
   std::vector<uint8_t> conflict(static_cast<size_t>(L().size()), 0);
   EXPECT_FALSE(sorts::in_pattern_speed_zone(A(), limit_85kt(), south_of_field(3500.0)));
   EXPECT_EQ(sorts::prune_pattern_speed(A(), limit_85kt(), L(), south_of_field(3500.0), conflict.data()), 0);
-  EXPECT_EQ(sorts::prune_pattern_speed(A(), sorts::PatternSpeed{}, L(), south_of_field(1400.0), conflict.data()), 0);
+  EXPECT_EQ(sorts::prune_pattern_speed(A(), off(), L(), south_of_field(1400.0), conflict.data()), 0);
   for (uint8_t c : conflict) EXPECT_EQ(c, 0);
 }
 
@@ -95,7 +106,7 @@ TEST(PatternSpeed, ThePlannerFliesAnArrivalOnDownwindAtPatternSpeed) {
       EXPECT_EQ(planner.tree().edges(0)[a].n, 0) << a;
     }
   }
-  c.pattern_speed = sorts::PatternSpeed{};
+  c.pattern_speed = off();
   sorts::MctsPlanner free(c, L(), A(), value, reference, intent);
   EXPECT_EQ(free.plan(s).root_pruned, 0);
   // Farther out the limit does not apply.
