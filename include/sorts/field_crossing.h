@@ -14,7 +14,8 @@
 //
 // The planner prunes its own aircraft's moves that cross low, unless every
 // other move is pruned already (for separation or terrain): then the low
-// crossing stays open, as a pilot would take it to stay clear. It does not
+// crossing stays open, as a pilot would take it to stay clear; and not while
+// traffic threatens the ego (as for the pattern speed, sorts/pattern_speed.h). It does not
 // count on other pilots keeping to it.
 #pragma once
 

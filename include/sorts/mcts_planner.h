@@ -282,6 +282,7 @@ class MctsPlanner {
   // Per decision.
   const Situation* situation_ = nullptr;
   std::vector<int> tree_agents_;   // situation indices, ego first
+  bool etiquette_ = true;          // no traffic threatens the ego: pattern speed and field crossing apply
   std::vector<int> other_agents_;  // situation indices outside the tree
   std::vector<int> tree_slot_;     // situation index -> tree agent index or -1
   int max_steps_ = 0;

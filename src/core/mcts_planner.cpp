@@ -118,6 +118,19 @@ void MctsPlanner::prepare(const Situation& s) {
     const int other = closest_by_tcpa(s, config_.tcpa_threat_distance);
     if (other >= 0) tree_agents_.push_back(other);
   }
+  // Pattern speed and the field crossing are the pattern's etiquette; they
+  // yield to separation: while another flying aircraft's straight-line
+  // closest approach to the ego comes within tcpa_threat_distance inside the
+  // horizon, every move stays open (a fast move may be the way clear).
+  etiquette_ = true;
+  const AgentInput& me = s.agents[static_cast<size_t>(ego)];
+  for (int i = 0; i < n && etiquette_; ++i) {
+    const AgentInput& o = s.agents[static_cast<size_t>(i)];
+    if (i == ego || o.on_runway()) continue;
+    const ClosestApproach c = closest_approach(me.pose.position.head<2>(), horizontal_velocity(me),
+                                               o.pose.position.head<2>(), horizontal_velocity(o));
+    etiquette_ = !(c.tcpa <= config_.horizon_s && c.dcpa < config_.tcpa_threat_distance);
+  }
   tree_slot_.assign(static_cast<size_t>(n), -1);
   for (size_t j = 0; j < tree_agents_.size(); ++j) tree_slot_[static_cast<size_t>(tree_agents_[j])] = static_cast<int>(j);
   other_agents_.clear();
@@ -607,13 +620,13 @@ int MctsPlanner::prune_pattern_speed_for(int situation_index, const Eigen::Vecto
   // The ego's own flying only: the tree does not count on other pilots to
   // keep to it (unlike the ground, which every aircraft keeps off).
   const AgentInput& a = situation_->agents[static_cast<size_t>(situation_index)];
-  if (!a.is_ego || a.departing()) return 0;
+  if (!etiquette_ || !a.is_ego || a.departing()) return 0;
   return prune_pattern_speed(airport_, config_.pattern_speed, library_, start, conflict_.data());
 }
 
 int MctsPlanner::prune_field_crossings_for(int situation_index) {
   const AgentInput& a = situation_->agents[static_cast<size_t>(situation_index)];
-  if (!a.is_ego || a.departing()) return 0;  // as the pattern speed: the ego's own flying
+  if (!etiquette_ || !a.is_ego || a.departing()) return 0;  // as the pattern speed: the ego's own flying
   return prune_low_field_crossings(airport_, a.goal_runway, config_.field_crossing, successors_, conflict_.data());
 }
 

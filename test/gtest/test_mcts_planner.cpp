@@ -391,6 +391,7 @@ TEST(MctsPlanner, AMoveThatStaysEstablishedIsWorthItsLanding) {
   sorts::PlannerConfig c;
   c.max_iterations = 300;
   c.goal_established_fraction = 0.6;
+  c.pattern_speed.max_airspeed = 0.0;  // this feature alone (with it, 300 searches find a climb-away and re-join)
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
   const sorts::Decision d = planner.plan(single(on_final_08(1, 2500.0, true)));
   const sorts::SearchTree& t = planner.tree();

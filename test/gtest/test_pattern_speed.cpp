@@ -172,3 +172,25 @@ TEST(PatternSpeed, OtherTreeAircraftAreNotHeldToIt) {
   ASSERT_GT(other_nodes, 0);
   EXPECT_GT(open_fast_edges, 0);
 }
+
+TEST(PatternSpeed, TrafficThreateningTheEgoLeavesEverySpeedOpen) {
+  // The same downwind, with another aircraft 3 km ahead head-on (closest
+  // approach 0 m in 32 s, no move losing separation within its 20 s): the
+  // etiquette yields to separation and no move is pruned for speed; with
+  // the other ahead going the same way (closing only in 5 min), the limit is back.
+  sorts::standin::AnalyticIntentModel intent{L(), A()};
+  sorts::standin::AnalyticValueModel value{A(), 0, 1};
+  sorts::standin::PolylineReferenceModel reference;
+  for (int r = 0; r < 2; ++r) reference.set_runway_path(r, sorts::standin::approach_path(A(), r));
+  sorts::PlannerConfig c;
+  c.max_iterations = 200;
+  c.pattern_speed = limit_85kt();
+  const Eigen::Vector3d at = south_of_field(1400.0);
+  sorts::Situation s;
+  s.agents.push_back(fixtures::straight_agent(1, at, u::kPi, u::knots(100), 0, true));
+  s.agents.push_back(fixtures::straight_agent(2, at - Eigen::Vector3d(3000.0, 0.0, 0.0), 0.0, u::knots(80), 0, false));
+  sorts::MctsPlanner planner(c, L(), A(), value, reference, intent);
+  EXPECT_EQ(planner.plan(s).root_pruned, 0);
+  s.agents[1] = fixtures::straight_agent(2, at - Eigen::Vector3d(3000.0, 0.0, 0.0), u::kPi, u::knots(80), 0, false);
+  EXPECT_EQ(planner.plan(s).root_pruned, fast_primitives(c.pattern_speed.max_airspeed));  // ahead, the same way: 5 min to close
+}
