@@ -35,7 +35,7 @@ struct Airport;
 class PrimitiveLibrary;
 
 struct PatternSpeed {
-  double max_airspeed = units::knots(85.0);  // [m/s] fastest move near the field; <= 0: off
+  double max_airspeed = 0.0;  // [m/s] fastest move near the field; <= 0: off (the default: README)
   double radius = 3000.0;     // [m] from the airport reference point
   bool enabled() const { return max_airspeed > 0.0; }
 };

@@ -44,9 +44,9 @@ int fast_primitives(double max_airspeed) {
 
 }  // namespace
 
-TEST(PatternSpeed, OnByDefaultAt85Knots) {
-  EXPECT_NEAR(sorts::PatternSpeed{}.max_airspeed, u::knots(85.0), 1e-12);
-  EXPECT_TRUE(sorts::PlannerConfig{}.pattern_speed.enabled());
+TEST(PatternSpeed, OffByDefault) {
+  EXPECT_FALSE(sorts::PatternSpeed{}.enabled());
+  EXPECT_FALSE(sorts::PlannerConfig{}.pattern_speed.enabled());
 }
 
 TEST(PatternSpeed, NearTheFieldTheFastMovesAreMarked) {

@@ -75,7 +75,7 @@ TEST(PlannerConfigYaml, ReadsChoicesAndRosparamStyleMaps) {
   const sorts::PlannerConfig p = sorts::planner_config_from_yaml("pattern_max_airspeed_kt: 85\n", "rosparam");
   EXPECT_NEAR(p.pattern_speed.max_airspeed, 85.0 * 1852.0 / 3600.0, 1e-9);  // knots in the file, m/s inside
   EXPECT_TRUE(p.pattern_speed.enabled());
-  EXPECT_TRUE(c.pattern_speed.enabled());  // on by default
+  EXPECT_FALSE(c.pattern_speed.enabled());  // off by default
 }
 
 TEST(PlannerConfigYaml, BadFilesNameTheKey) {
