@@ -36,6 +36,16 @@ Eigen::Vector3d south_of_field(double from_midpoint) {
   return {A().reference_point.x(), A().reference_point.y() - from_midpoint, A().pattern_altitude_msl()};
 }
 
+// The analytic stand-in evaluators, with each runway's approach as the reference.
+struct Evaluators {
+  sorts::standin::AnalyticIntentModel intent{L(), A()};
+  sorts::standin::AnalyticValueModel value{A(), 0, 1};
+  sorts::standin::PolylineReferenceModel reference;
+  Evaluators() {
+    for (int r = 0; r < 2; ++r) reference.set_runway_path(r, sorts::standin::approach_path(A(), r));
+  }
+};
+
 int fast_primitives(double max_airspeed) {
   int n = 0;
   for (int a = 0; a < L().size(); ++a) n += L().spec(a).airspeed > max_airspeed;
@@ -88,16 +98,13 @@ TEST(PatternSpeed, ThePlannerFliesAnArrivalOnDownwindAtPatternSpeed) {
   // On runway 08's downwind at 100 kt, alone: with the limit every root move
   // faster than 85 kt is pruned and the decision is one of the others; the
   // same search without it keeps the fast moves open.
-  sorts::standin::AnalyticIntentModel intent{L(), A()};
-  sorts::standin::AnalyticValueModel value{A(), 0, 1};
-  sorts::standin::PolylineReferenceModel reference;
-  for (int r = 0; r < 2; ++r) reference.set_runway_path(r, sorts::standin::approach_path(A(), r));
+  Evaluators m;
   sorts::PlannerConfig c;
   c.max_iterations = 300;
   c.pattern_speed = limit_85kt();
   sorts::Situation s;
   s.agents.push_back(fixtures::straight_agent(1, south_of_field(1400.0), u::kPi, u::knots(100), 0, true));
-  sorts::MctsPlanner planner(c, L(), A(), value, reference, intent);
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
   const sorts::Decision d = planner.plan(s);
   EXPECT_LE(L().spec(d.primitive).airspeed, c.pattern_speed.max_airspeed);
   EXPECT_EQ(d.root_pruned, fast_primitives(c.pattern_speed.max_airspeed));
@@ -107,20 +114,17 @@ TEST(PatternSpeed, ThePlannerFliesAnArrivalOnDownwindAtPatternSpeed) {
     }
   }
   c.pattern_speed = off();
-  sorts::MctsPlanner free(c, L(), A(), value, reference, intent);
+  sorts::MctsPlanner free(c, L(), A(), m.value, m.reference, m.intent);
   EXPECT_EQ(free.plan(s).root_pruned, 0);
   // Farther out the limit does not apply.
   c.pattern_speed = limit_85kt();
-  sorts::MctsPlanner limited(c, L(), A(), value, reference, intent);
+  sorts::MctsPlanner limited(c, L(), A(), m.value, m.reference, m.intent);
   s.agents[0] = fixtures::straight_agent(1, south_of_field(5000.0), u::kPi, u::knots(100), 0, true);
   EXPECT_EQ(limited.plan(s).root_pruned, 0);
 }
 
 TEST(PatternSpeed, ADepartureIsNotLimited) {
-  sorts::standin::AnalyticIntentModel intent{L(), A()};
-  sorts::standin::AnalyticValueModel value{A(), 0, 1};
-  sorts::standin::PolylineReferenceModel reference;
-  for (int r = 0; r < 2; ++r) reference.set_runway_path(r, sorts::standin::approach_path(A(), r));
+  Evaluators m;
   sorts::PlannerConfig c;
   c.max_iterations = 100;
   c.pattern_speed = limit_85kt();
@@ -141,24 +145,21 @@ TEST(PatternSpeed, ADepartureIsNotLimited) {
   ASSERT_TRUE(sorts::in_pattern_speed_zone(A(), c.pattern_speed, dep.pose.position));
   sorts::Situation s;
   s.agents.push_back(dep);
-  sorts::MctsPlanner planner(c, L(), A(), value, reference, intent);
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
   EXPECT_EQ(planner.plan(s).root_pruned, 0);
 }
 
 TEST(PatternSpeed, OtherTreeAircraftAreNotHeldToIt) {
   // The ego 6 km out, another arrival on downwind at 100 kt: the ego's moves
   // are all open, and so are the other's fast ones where it moves in the tree.
-  sorts::standin::AnalyticIntentModel intent{L(), A()};
-  sorts::standin::AnalyticValueModel value{A(), 0, 1};
-  sorts::standin::PolylineReferenceModel reference;
-  for (int r = 0; r < 2; ++r) reference.set_runway_path(r, sorts::standin::approach_path(A(), r));
+  Evaluators m;
   sorts::PlannerConfig c;
   c.max_iterations = 300;
   c.pattern_speed = limit_85kt();
   sorts::Situation s;
   s.agents.push_back(fixtures::straight_agent(1, south_of_field(6000.0), u::kPi / 2, u::knots(100), 0, true));
   s.agents.push_back(fixtures::straight_agent(2, south_of_field(1400.0), u::kPi, u::knots(100), 0, false));
-  sorts::MctsPlanner planner(c, L(), A(), value, reference, intent);
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
   EXPECT_EQ(planner.plan(s).root_pruned, 0);
   const sorts::SearchTree& t = planner.tree();
   int other_nodes = 0, open_fast_edges = 0;
@@ -178,10 +179,7 @@ TEST(PatternSpeed, TrafficThreateningTheEgoLeavesEverySpeedOpen) {
   // approach 0 m in 32 s, no move losing separation within its 20 s): the
   // etiquette yields to separation and no move is pruned for speed; with
   // the other ahead going the same way (closing only in 5 min), the limit is back.
-  sorts::standin::AnalyticIntentModel intent{L(), A()};
-  sorts::standin::AnalyticValueModel value{A(), 0, 1};
-  sorts::standin::PolylineReferenceModel reference;
-  for (int r = 0; r < 2; ++r) reference.set_runway_path(r, sorts::standin::approach_path(A(), r));
+  Evaluators m;
   sorts::PlannerConfig c;
   c.max_iterations = 200;
   c.pattern_speed = limit_85kt();
@@ -189,7 +187,7 @@ TEST(PatternSpeed, TrafficThreateningTheEgoLeavesEverySpeedOpen) {
   sorts::Situation s;
   s.agents.push_back(fixtures::straight_agent(1, at, u::kPi, u::knots(100), 0, true));
   s.agents.push_back(fixtures::straight_agent(2, at - Eigen::Vector3d(3000.0, 0.0, 0.0), 0.0, u::knots(80), 0, false));
-  sorts::MctsPlanner planner(c, L(), A(), value, reference, intent);
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
   EXPECT_EQ(planner.plan(s).root_pruned, 0);
   s.agents[1] = fixtures::straight_agent(2, at - Eigen::Vector3d(3000.0, 0.0, 0.0), u::kPi, u::knots(80), 0, false);
   EXPECT_EQ(planner.plan(s).root_pruned, fast_primitives(c.pattern_speed.max_airspeed));  // ahead, the same way: 5 min to close
