@@ -15,6 +15,10 @@
 namespace sorts {
 namespace {
 
+// The pattern's etiquette (pattern speed, field crossing) binds the ego's own
+// arrival only, and only while no traffic threatens it.
+bool holds_to_etiquette(bool no_threat, const AgentInput& a) { return no_threat && a.is_ego && !a.departing(); }
+
 using Clock = std::chrono::steady_clock;
 
 double elapsed_ms(const Clock::time_point& since) {
@@ -620,13 +624,13 @@ int MctsPlanner::prune_pattern_speed_for(int situation_index, const Eigen::Vecto
   // The ego's own flying only: the tree does not count on other pilots to
   // keep to it (unlike the ground, which every aircraft keeps off).
   const AgentInput& a = situation_->agents[static_cast<size_t>(situation_index)];
-  if (!etiquette_ || !a.is_ego || a.departing()) return 0;
+  if (!holds_to_etiquette(etiquette_, a)) return 0;
   return prune_pattern_speed(airport_, config_.pattern_speed, library_, start, conflict_.data());
 }
 
 int MctsPlanner::prune_field_crossings_for(int situation_index) {
   const AgentInput& a = situation_->agents[static_cast<size_t>(situation_index)];
-  if (!etiquette_ || !a.is_ego || a.departing()) return 0;  // as the pattern speed: the ego's own flying
+  if (!holds_to_etiquette(etiquette_, a)) return 0;
   return prune_low_field_crossings(airport_, a.goal_runway, config_.field_crossing, successors_, conflict_.data());
 }
 
