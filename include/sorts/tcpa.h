@@ -33,4 +33,9 @@ Eigen::Vector2d horizontal_velocity(const AgentInput& agent);
 // out) are never picked: they take no decisions.
 int closest_by_tcpa(const Situation& situation, double threat_distance);
 
+// Whether the ego is threatened: some flying aircraft's closest approach to
+// it (as closest_by_tcpa judges a threat) comes within `threat_distance`
+// no later than `horizon_s` from now.
+bool ego_threatened(const Situation& situation, double threat_distance, double horizon_s);
+
 }  // namespace sorts

@@ -126,15 +126,7 @@ void MctsPlanner::prepare(const Situation& s) {
   // yield to separation: while another flying aircraft's straight-line
   // closest approach to the ego comes within tcpa_threat_distance inside the
   // horizon, every move stays open (a fast move may be the way clear).
-  etiquette_ = true;
-  const AgentInput& me = s.agents[static_cast<size_t>(ego)];
-  for (int i = 0; i < n && etiquette_; ++i) {
-    const AgentInput& o = s.agents[static_cast<size_t>(i)];
-    if (i == ego || o.on_runway()) continue;
-    const ClosestApproach c = closest_approach(me.pose.position.head<2>(), horizontal_velocity(me),
-                                               o.pose.position.head<2>(), horizontal_velocity(o));
-    etiquette_ = !(c.tcpa <= config_.horizon_s && c.dcpa < config_.tcpa_threat_distance);
-  }
+  etiquette_ = !ego_threatened(s, config_.tcpa_threat_distance, config_.horizon_s);
   tree_slot_.assign(static_cast<size_t>(n), -1);
   for (size_t j = 0; j < tree_agents_.size(); ++j) tree_slot_[static_cast<size_t>(tree_agents_[j])] = static_cast<int>(j);
   other_agents_.clear();

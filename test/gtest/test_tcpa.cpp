@@ -35,3 +35,20 @@ TEST(Tcpa, PicksTheThreatWithTheEarliestClosestApproach) {
   s.agents.resize(1);
   EXPECT_EQ(sorts::closest_by_tcpa(s, 1000.0), -1);
 }
+
+TEST(Tcpa, TheEgoIsThreatenedOnlyByAClosestApproachInsideTheHorizon) {
+  sorts::Situation s;
+  const double v = 50.0;
+  s.agents.push_back(fixtures::straight_agent(1, {0, 0, 700}, 0.0, v, 0, true));
+  // Head-on 6 km out, 300 m aside: closest approach in 60 s, 300 m.
+  s.agents.push_back(fixtures::straight_agent(2, {6000, 300, 700}, u::kPi, v, 0, false));
+  EXPECT_TRUE(sorts::ego_threatened(s, 1000.0, 120.0));
+  EXPECT_FALSE(sorts::ego_threatened(s, 1000.0, 59.0));   // beyond the horizon
+  EXPECT_FALSE(sorts::ego_threatened(s, 250.0, 120.0));   // passes wider than the threat distance
+  // An aircraft on the runway under the ego's nose threatens nobody in the air.
+  s.agents[1] = fixtures::straight_agent(2, {200, 0, 380}, u::kPi, 0.0, 0, false);
+  s.agents[1].landed_at = 0.0;
+  EXPECT_FALSE(sorts::ego_threatened(s, 1000.0, 120.0));
+  s.agents.resize(1);
+  EXPECT_FALSE(sorts::ego_threatened(s, 1000.0, 120.0));  // alone
+}
