@@ -92,6 +92,9 @@ struct Airport {
   // Index of a runway or entry direction by name; -1 when unknown.
   int runway_index(const std::string& name) const;
   int entry_index(const std::string& name) const;
+  // Runway `index`; throws std::out_of_range naming `who` (the caller, for
+  // the message) when the index is not one of this airport's runways.
+  const Runway& runway(int index, const char* who) const;
 
   // Is an aircraft at `position` with `heading` in the landing goal region of
   // runway `runway`, aligned with it? Throws std::out_of_range for a bad index.

@@ -24,6 +24,14 @@ int Airport::runway_index(const std::string& runway_name) const {
   return -1;
 }
 
+const Runway& Airport::runway(int index, const char* who) const {
+  if (index < 0 || index >= static_cast<int>(runways.size())) {
+    throw std::out_of_range(std::string(who) + ": runway index " + std::to_string(index) + " out of range (" +
+                            name + " has " + std::to_string(runways.size()) + ")");
+  }
+  return runways[static_cast<size_t>(index)];
+}
+
 int Airport::entry_index(const std::string& entry_name) const {
   for (size_t i = 0; i < entry_directions.size(); ++i) {
     if (entry_directions[i].name == entry_name) return static_cast<int>(i);
@@ -38,7 +46,7 @@ bool Airport::in_goal(int runway, const Eigen::Vector3d& position, double headin
 }
 
 bool Airport::on_runway(int runway, const Eigen::Vector2d& xy) const {
-  const Runway& rwy = runways.at(static_cast<size_t>(runway));
+  const Runway& rwy = this->runway(runway, "on_runway");
   const Eigen::Vector2d d = rwy.direction(), r = xy - rwy.threshold;
   const double along = r.dot(d), cross = d.x() * r.y() - d.y() * r.x();
   const double w = runway_use.strip_half_width;
@@ -47,13 +55,12 @@ bool Airport::on_runway(int runway, const Eigen::Vector2d& xy) const {
 
 bool Airport::same_strip(int a, int b) const {
   if (a == b) return true;
-  return on_runway(a, runways.at(static_cast<size_t>(b)).threshold) &&
-         on_runway(a, runways.at(static_cast<size_t>(b)).departure_end()) &&
-         on_runway(b, runways.at(static_cast<size_t>(a)).threshold);
+  const Runway &ra = runway(a, "same_strip"), &rb = runway(b, "same_strip");
+  return on_runway(a, rb.threshold) && on_runway(a, rb.departure_end()) && on_runway(b, ra.threshold);
 }
 
 int Airport::runway_in_use(const Eigen::Vector2d& wind, int calm_runway) const {
-  runways.at(static_cast<size_t>(calm_runway));  // a bad index is an error in calm air too
+  runway(calm_runway, "runway_in_use");  // a bad index is an error in calm air too
   if (!wind.allFinite()) throw std::invalid_argument("runway_in_use: wind is not finite");
   // JO 7110.65 3-5-1 and AC 90-66C: the runway most nearly into the wind,
   // the calm-wind runway below 5 kt.
@@ -74,7 +81,7 @@ Eigen::Vector2d Airport::spawn_point(double bearing) const {
 }
 
 PatternLegs Airport::pattern_legs(int runway) const {
-  const Runway& rwy = runways.at(static_cast<size_t>(runway));
+  const Runway& rwy = this->runway(runway, "pattern_legs");
   const Eigen::Vector2d d = rwy.direction();
   const Eigen::Vector2d n = rwy.pattern_normal();
   const double off = pattern.downwind_offset;

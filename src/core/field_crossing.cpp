@@ -19,10 +19,7 @@ struct FieldFrame {
   double first, last, ceiling, steep;
 
   FieldFrame(const Airport& airport, int runway, const FieldCrossing& c) {
-    if (runway < 0 || runway >= static_cast<int>(airport.runways.size())) {
-      throw std::out_of_range("field crossing: runway index " + std::to_string(runway) + " out of range");
-    }
-    const Runway& r = airport.runways[static_cast<size_t>(runway)];
+    const Runway& r = airport.runway(runway, "field crossing");
     threshold = r.threshold;
     direction = r.direction();
     first = -c.margin;

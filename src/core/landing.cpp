@@ -11,10 +11,7 @@ namespace sorts {
 
 FinalCoordinates final_coordinates(const Airport& airport, int runway, const Eigen::Vector3d& position,
                                    double course) {
-  if (runway < 0 || runway >= static_cast<int>(airport.runways.size())) {
-    throw std::out_of_range("landing: runway index " + std::to_string(runway) + " out of range");
-  }
-  const Runway& rwy = airport.runways[static_cast<size_t>(runway)];
+  const Runway& rwy = airport.runway(runway, "landing");
   const Eigen::Vector2d d = rwy.direction();
   const Eigen::Vector2d rel = position.head<2>() - rwy.threshold;
   FinalCoordinates c;

@@ -16,11 +16,8 @@ double circuit_touchdown_length(const Airport& airport, int runway) {
 }
 
 ReferencePath pattern_circuit(const Airport& airport, int runway, double spacing) {
-  if (runway < 0 || runway >= static_cast<int>(airport.runways.size())) {
-    throw std::out_of_range("pattern_circuit: runway index " + std::to_string(runway) + " out of range");
-  }
+  const Runway& rwy = airport.runway(runway, "pattern_circuit");
   if (!(spacing > 0.0)) throw std::invalid_argument("pattern_circuit: spacing must be positive");
-  const Runway& rwy = airport.runways[static_cast<size_t>(runway)];
   const Eigen::Vector2d d = rwy.direction(), n = rwy.pattern_normal(), t = rwy.threshold;
   const double field = airport.field_elevation, pattern = airport.pattern_altitude_msl();
   const double offset = airport.pattern.downwind_offset;

@@ -21,10 +21,7 @@ struct RunwayFloor {
   double length, strip, height, threshold_height, floor_slope, corridor_slope;
 
   RunwayFloor(const Airport& airport, int runway, const TerrainClearance& terrain) {
-    if (runway < 0 || runway >= static_cast<int>(airport.runways.size())) {
-      throw std::out_of_range("terrain clearance: runway index " + std::to_string(runway) + " out of range");
-    }
-    const Runway& rwy = airport.runways[static_cast<size_t>(runway)];
+    const Runway& rwy = airport.runway(runway, "terrain clearance");
     threshold = rwy.threshold;
     direction = rwy.direction();
     length = rwy.length;

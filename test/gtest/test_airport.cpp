@@ -58,6 +58,18 @@ TEST(Airport, TheRunwayStripIsSharedWithItsReciprocal) {
   EXPECT_TRUE(a.same_strip(r08, r26));
   EXPECT_TRUE(a.same_strip(r26, r26));
   EXPECT_THROW(a.on_runway(7, {0.0, 0.0}), std::out_of_range);
+  EXPECT_THROW(a.same_strip(r08, -1), std::out_of_range);
+}
+
+TEST(Airport, ABadRunwayIndexIsAnErrorThatNamesItsCaller) {
+  const sorts::Airport a = kbtp();
+  EXPECT_EQ(&a.runway(1, "test"), &a.runways[1]);
+  try {
+    a.runway(2, "field crossing");
+    FAIL() << "runway 2 of 2 accepted";
+  } catch (const std::out_of_range& e) {
+    EXPECT_EQ(std::string(e.what()), "field crossing: runway index 2 out of range (KBTP has 2)");
+  }
 }
 
 TEST(Airport, RingAndBoundary) {

@@ -110,20 +110,30 @@ def test_report_adds_the_pilots_table_for_runs_with_pilot_models(tmp_path, run):
     assert pilots.count("| sorts |") == 1
 
 
+def condition_sweep(tmp_path, kbtp, name, **metrics):
+    """A copy of the fixture's M = 2 SoRTS episodes as the sweep `name`, its metrics.json updated with
+    `metrics` (the keys that name a condition); returns the sweep folder."""
+    write_folder(tmp_path / name / "sorts_2", kbtp)
+    path = tmp_path / name / "sorts_2" / "metrics.json"
+    path.write_text(json.dumps({**json.loads(path.read_text()), **metrics}))
+    return tmp_path / name
+
+
+def m2_rows(text):
+    """The cells of the report's M = 2 rows."""
+    return [[c.strip() for c in line.strip().strip("|").split("|")] for line in text.splitlines()
+            if line.startswith("| 2 ")]
+
+
 def test_runs_of_other_conditions_get_a_condition_column(tmp_path, run, kbtp):
     # The same episodes as if flown in a wind and through ADS-B (#16's conditions).
-    write_folder(tmp_path / "sweep_wind" / "sorts_2", kbtp)
-    metrics = tmp_path / "sweep_wind" / "sorts_2" / "metrics.json"
-    m = json.loads(metrics.read_text())
-    m.update(wind_kt=10.0, wind_from_deg=80.0, gust_kt=5.0, adsb={"horizontal_sigma_m": 30.0,
-                                                                "drop_probability": 0.05})
-    metrics.write_text(json.dumps(m))
+    sweep = condition_sweep(tmp_path, kbtp, "sweep_wind", wind_kt=10.0, wind_from_deg=80.0, gust_kt=5.0,
+                            adsb={"horizontal_sigma_m": 30.0, "drop_probability": 0.05})
     out = tmp_path / "report.md"
-    assert cli.main(["report", str(run), str(tmp_path / "sweep_wind"), "--out", str(out)]) == 0
+    assert cli.main(["report", str(run), str(sweep), "--out", str(out)]) == 0
     text = out.read_text()
     assert header(text)[:3] == ["agents", "algorithm", "condition"]
-    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in text.splitlines()
-            if line.startswith("| 2 ")]
+    rows = m2_rows(text)
     assert [r[2] for r in rows] == ["calm, true state", "wind 080/10 gusts 5, ADS-B 30 m, 5 % lost"]
     figures = json.loads((tmp_path / "report.json").read_text())
     assert [f["condition"] for f in figures["folders"]] == [r[2] for r in rows]
@@ -134,50 +144,31 @@ def test_runs_of_other_conditions_get_a_condition_column(tmp_path, run, kbtp):
 
 def test_a_calm_run_on_the_other_runway_says_which(tmp_path, run, kbtp):
     # runway:=08 in calm air is a condition of its own; in a wind the wind names the runway.
-    write_folder(tmp_path / "sweep_08" / "sorts_2", kbtp)
-    metrics = tmp_path / "sweep_08" / "sorts_2" / "metrics.json"
-    m = json.loads(metrics.read_text())
-    m.update(runway="08")
-    metrics.write_text(json.dumps(m))
+    sweep = condition_sweep(tmp_path, kbtp, "sweep_08", runway="08")
     out = tmp_path / "report.md"
-    assert cli.main(["report", str(run), str(tmp_path / "sweep_08"), "--out", str(out)]) == 0
-    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in out.read_text().splitlines()
-            if line.startswith("| 2 ")]
-    assert [r[2] for r in rows] == ["calm, true state", "calm, runway 08"]
-    m.update(wind_kt=10.0, wind_from_deg=80.0)
-    metrics.write_text(json.dumps(m))
-    assert cli.main(["report", str(run), str(tmp_path / "sweep_08"), "--out", str(out)]) == 0
+    assert cli.main(["report", str(run), str(sweep), "--out", str(out)]) == 0
+    assert [r[2] for r in m2_rows(out.read_text())] == ["calm, true state", "calm, runway 08"]
+    sweep = condition_sweep(tmp_path, kbtp, "sweep_08_wind", runway="08", wind_kt=10.0, wind_from_deg=80.0)
+    assert cli.main(["report", str(run), str(sweep), "--out", str(out)]) == 0
     assert "| wind 080/10 |" in out.read_text()
 
 
 def test_a_run_with_another_planner_constants_file_says_which(tmp_path, run, kbtp):
     # A paired run of the same episodes with planner_config:=FILE is not the default condition.
-    write_folder(tmp_path / "sweep_tuned" / "sorts_2", kbtp)
-    metrics = tmp_path / "sweep_tuned" / "sorts_2" / "metrics.json"
-    m = json.loads(metrics.read_text())
-    m.update(planner_config="/tmp/tuned/planner_speed.yaml")
-    metrics.write_text(json.dumps(m))
+    sweep = condition_sweep(tmp_path, kbtp, "sweep_tuned", planner_config="/tmp/tuned/planner_speed.yaml")
     out = tmp_path / "report.md"
-    assert cli.main(["report", str(run), str(tmp_path / "sweep_tuned"), "--out", str(out)]) == 0
-    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in out.read_text().splitlines()
-            if line.startswith("| 2 ")]
-    assert [r[2] for r in rows] == ["calm, true state", "planner planner_speed.yaml"]
+    assert cli.main(["report", str(run), str(sweep), "--out", str(out)]) == 0
+    assert [r[2] for r in m2_rows(out.read_text())] == ["calm, true state", "planner planner_speed.yaml"]
 
 
 def test_a_run_with_departures_says_so_and_how_they_left(tmp_path, run, kbtp):
-    write_folder(tmp_path / "sweep_dep" / "sorts_2", kbtp)
-    metrics = tmp_path / "sweep_dep" / "sorts_2" / "metrics.json"
-    m = json.loads(metrics.read_text())
-    m.update(departures=0.34, departing_aircraft=4, departure_success_rate={"value": 0.75, "ci95": [0.3, 0.95],
-                                                                           "count": 3},
-             wrong_exit_rate={"value": 0.05, "ci95": [0.0, 0.2], "count": 1})
-    metrics.write_text(json.dumps(m))
+    sweep = condition_sweep(tmp_path, kbtp, "sweep_dep", departures=0.34, departing_aircraft=4,
+                            departure_success_rate={"value": 0.75, "ci95": [0.3, 0.95], "count": 3},
+                            wrong_exit_rate={"value": 0.05, "ci95": [0.0, 0.2], "count": 1})
     out = tmp_path / "report.md"
-    assert cli.main(["report", str(run), str(tmp_path / "sweep_dep"), "--out", str(out)]) == 0
+    assert cli.main(["report", str(run), str(sweep), "--out", str(out)]) == 0
     text = out.read_text()
-    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in text.splitlines()
-            if line.startswith("| 2 ")]
-    assert [r[2] for r in rows] == ["calm, true state", "34 % depart"]
+    assert [r[2] for r in m2_rows(text)] == ["calm, true state", "34 % depart"]
     assert "departures left through their exit sector in 75.0 [30.0, 95.0] % (3 of 4; 1 wrong exit)" in text
 
 
