@@ -7,6 +7,7 @@ import csv
 import json
 import os
 import subprocess
+import warnings
 
 import pytest
 
@@ -27,12 +28,29 @@ def test_setup_bash_alone_is_enough_for_the_nodes():
     assert lines[2].startswith(ROOT)
 
 
+def _text(data, stream):
+    """The launch's log text. Now and then (3 of 8 runs on a loaded machine, and one CI run) roslaunch's
+    stdout ends, after its own last line "done", with a few dozen bytes of what look like Python heap
+    words (refcounts, type and heap pointers): written after every node has been killed and reaped, so
+    by roslaunch's own interpreter as it finalises (Debian's ros-roslaunch on CPython 3.11), not by a
+    node of ours. Such bytes must not fail a test of what the launch did: they are shown escaped, and
+    named in a warning with the bytes around them, so that a new source would be seen."""
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        warnings.warn("%s of the sourced command has a byte that is not UTF-8 at %d: %r"
+                      % (stream, e.start, data[max(0, e.start - 200):e.start + 60]))
+        return data.decode("utf-8", errors="backslashreplace")
+
+
 def _sourced(command, port, timeout):
     """`command` in a shell that only sourced the workspace (Debian's PATH, its own ROS master port)."""
     env = {"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/bin:/bin",
            "ROS_MASTER_URI": "http://localhost:%d" % port}
-    return subprocess.run(["bash", "-c", "source %s && %s" % (SETUP, command)], env=env, capture_output=True,
-                          text=True, timeout=timeout)
+    out = subprocess.run(["bash", "-c", "source %s && %s" % (SETUP, command)], env=env, capture_output=True,
+                         timeout=timeout)
+    return subprocess.CompletedProcess(out.args, out.returncode, _text(out.stdout, "stdout"),
+                                       _text(out.stderr, "stderr"))
 
 
 @pytest.mark.skipif(not os.path.isfile(SETUP), reason="no built workspace (install/setup.bash): run make build")
