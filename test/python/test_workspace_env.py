@@ -31,8 +31,8 @@ def test_setup_bash_alone_is_enough_for_the_nodes():
 def _text(data, stream):
     """The launch's log text. Now and then (3 of 8 runs on a loaded machine, and one CI run) roslaunch's
     stdout ends, after its own last line "done", with a few dozen bytes of what look like Python heap
-    words (refcounts, type and heap pointers): written after every node has been killed and reaped, so
-    by roslaunch's own interpreter as it finalises (Debian's ros-roslaunch on CPython 3.11), not by a
+    words (refcounts, type and heap pointers): written after roslaunch has stopped every node, so most
+    likely by roslaunch's own interpreter as it finalises (Debian's ros-roslaunch, CPython 3.11), not by a
     node of ours. Such bytes must not fail a test of what the launch did: they are shown escaped, and
     named in a warning with the bytes around them, so that a new source would be seen."""
     try:
