@@ -41,9 +41,9 @@ planner:
   # Pattern speed (sorts/pattern_speed.h): within pattern_speed_radius_m of the airport reference point
   # (the runway midpoint) the ego, arriving, plans no move faster than this, unless only faster moves stay
   # clear (a C172 flies the pattern at 65-90 kt, its flaps only below 85 kt; AC 120-71B's stabilised
-  # approach: at most VREF + 20 kt). 0: off (the paper; the default). On M = 2, 100 paired episodes,
-  # 85 without the threat waiver: 100 % landed against 99.5, went around 11.5 against 15.6 %; with the
-  # waiver (which the three-aircraft gtest needs): 99.0 %, one loss of separation (README).
+  # approach: at most VREF + 20 kt). While traffic threatens the ego (tcpa_threat_distance inside the
+  # horizon) the limit is raised to the ego's own airspeed: it keeps its speed, but does not speed up.
+  # 0: off (the paper; the default). M = 2, 100 paired episodes at 85: README, "Self-play results".
   pattern_max_airspeed_kt: 0.0
   pattern_speed_radius_m: 3000.0
   # Crossing the field (sorts/field_crossing.h): the ego, arriving, plans no move that crosses the runway's

@@ -282,7 +282,11 @@ class MctsPlanner {
   // Per decision.
   const Situation* situation_ = nullptr;
   std::vector<int> tree_agents_;   // situation indices, ego first
-  bool etiquette_ = true;          // no traffic threatens the ego: pattern speed and field crossing apply
+  // The etiquette in force this decision: the pattern speed, raised to the
+  // ego's own airspeed while traffic threatens it, and the field crossing,
+  // waived then.
+  PatternSpeed speed_limit_;
+  bool field_crossing_applies_ = true;
   std::vector<int> other_agents_;  // situation indices outside the tree
   std::vector<int> tree_slot_;     // situation index -> tree agent index or -1
   int max_steps_ = 0;

@@ -15,10 +15,12 @@
 // midpoint; 3 km holds the pattern with its 45-degree entry) may not be
 // faster than `max_airspeed`, unless every slower move is pruned already
 // (for loss of separation or terrain): then speed is left free, as a pilot
-// would use it to stay clear, or while traffic threatens the ego (another
+// would use it to stay clear. While traffic threatens the ego (another
 // aircraft's straight-line closest approach within the planner's
-// tcpa_threat_distance inside its horizon): the etiquette yields to
-// separation. The planner holds its own aircraft to it, not
+// tcpa_threat_distance inside its horizon) the planner raises the limit to
+// the ego's own airspeed: it need not slow down into a conflict, but does not
+// speed up either (MctsPlanner::prepare says what each measured).
+// The planner holds its own aircraft to it, not
 // the other tree aircraft (it does not count on other pilots keeping to it),
 // and not a departure (it climbs away).
 #pragma once

@@ -16,8 +16,13 @@ namespace sorts {
 namespace {
 
 // The pattern's etiquette (pattern speed, field crossing) binds the ego's own
-// arrival only, and only while no traffic threatens it.
-bool holds_to_etiquette(bool no_threat, const AgentInput& a) { return no_threat && a.is_ego && !a.departing(); }
+// arrival only: the tree does not count on other pilots to keep to it
+// (unlike the ground, which every aircraft keeps off).
+bool holds_to_etiquette(const AgentInput& a) { return a.is_ego && !a.departing(); }
+
+// How much faster than the ego's own airspeed a move may be and still count
+// as keeping it (its measured speed is not exactly a primitive's) [m/s].
+constexpr double kKeptSpeedTolerance = 0.5;
 
 using Clock = std::chrono::steady_clock;
 
@@ -123,10 +128,19 @@ void MctsPlanner::prepare(const Situation& s) {
     if (other >= 0) tree_agents_.push_back(other);
   }
   // Pattern speed and the field crossing are the pattern's etiquette; they
-  // yield to separation: while another flying aircraft's straight-line
+  // yield to separation while another flying aircraft's straight-line
   // closest approach to the ego comes within tcpa_threat_distance inside the
-  // horizon, every move stays open (a fast move may be the way clear).
-  etiquette_ = !ego_threatened(s, config_.tcpa_threat_distance, config_.horizon_s);
+  // horizon. Then the field may be crossed low, and the ego may keep the
+  // speed it has (slowing down into a conflict is no way clear: three
+  // aircraft converging near the field came within 383 m so), but not speed
+  // up past the limit (freeing every speed lost the limit's gain on finals).
+  const bool threatened = ego_threatened(s, config_.tcpa_threat_distance, config_.horizon_s);
+  field_crossing_applies_ = !threatened;
+  speed_limit_ = config_.pattern_speed;
+  if (threatened && speed_limit_.enabled()) {
+    speed_limit_.max_airspeed =
+        std::max(speed_limit_.max_airspeed, s.agents[static_cast<size_t>(ego)].airspeed + kKeptSpeedTolerance);
+  }
   tree_slot_.assign(static_cast<size_t>(n), -1);
   for (size_t j = 0; j < tree_agents_.size(); ++j) tree_slot_[static_cast<size_t>(tree_agents_[j])] = static_cast<int>(j);
   other_agents_.clear();
@@ -613,16 +627,13 @@ int MctsPlanner::prune_terrain_for(int situation_index) {
 }
 
 int MctsPlanner::prune_pattern_speed_for(int situation_index, const Eigen::Vector3d& start) {
-  // The ego's own flying only: the tree does not count on other pilots to
-  // keep to it (unlike the ground, which every aircraft keeps off).
-  const AgentInput& a = situation_->agents[static_cast<size_t>(situation_index)];
-  if (!holds_to_etiquette(etiquette_, a)) return 0;
-  return prune_pattern_speed(airport_, config_.pattern_speed, library_, start, conflict_.data());
+  if (!holds_to_etiquette(situation_->agents[static_cast<size_t>(situation_index)])) return 0;
+  return prune_pattern_speed(airport_, speed_limit_, library_, start, conflict_.data());
 }
 
 int MctsPlanner::prune_field_crossings_for(int situation_index) {
   const AgentInput& a = situation_->agents[static_cast<size_t>(situation_index)];
-  if (!holds_to_etiquette(etiquette_, a)) return 0;
+  if (!field_crossing_applies_ || !holds_to_etiquette(a)) return 0;
   return prune_low_field_crossings(airport_, a.goal_runway, config_.field_crossing, successors_, conflict_.data());
 }
 

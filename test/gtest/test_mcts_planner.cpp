@@ -1000,12 +1000,15 @@ TEST(MctsPlanner, EvaluatorFailuresAreReported) {
   EXPECT_THROW(no_paths.plan(single(entry_ego())), std::out_of_range);
 }
 
-TEST(MctsPlanner, ClosedLoopThreeConvergingAircraftKeepSeparation) {
+namespace {
+
+// Three SoRTS planners, each flying one of three aircraft 6 km from a common
+// point 3 km north of the field, 120 degrees apart, all heading for it and
+// beyond, for 240 s: their closest pair [m].
+double closest_pair_of_three_converging(const sorts::PlannerConfig& c) {
   sorts::standin::AnalyticIntentModel intent(L(), A(), 11, 500.0, 0.0);
   sorts::standin::ConstantValueModel value(0.5);
   sorts::standin::PolylineReferenceModel reference;
-  sorts::PlannerConfig c;
-  c.max_iterations = 400;
   const Eigen::Vector3d centre(0.0, 3000.0, 700.0);
   std::vector<sorts::AgentInput> ac;
   std::vector<std::unique_ptr<sorts::MctsPlanner>> planners;
@@ -1037,7 +1040,24 @@ TEST(MctsPlanner, ClosedLoopThreeConvergingAircraftKeepSeparation) {
       }
     }
   }
-  EXPECT_GT(min_d, 500.0);
+  return min_d;
+}
+
+}  // namespace
+
+TEST(MctsPlanner, ClosedLoopThreeConvergingAircraftKeepSeparation) {
+  sorts::PlannerConfig c;
+  c.max_iterations = 400;
+  EXPECT_GT(closest_pair_of_three_converging(c), 500.0);
+}
+
+TEST(MctsPlanner, ClosedLoopThreeConvergingAircraftKeepSeparationAtPatternSpeed) {
+  // Held to 85 kt near the field even while converging, they came within
+  // 383 m: under threat each keeps the speed it has (sorts/pattern_speed.h).
+  sorts::PlannerConfig c;
+  c.max_iterations = 400;
+  c.pattern_speed.max_airspeed = u::knots(85);
+  EXPECT_GT(closest_pair_of_three_converging(c), 500.0);
 }
 
 // ---- Departures ------------------------------------------------------------------------

@@ -174,11 +174,12 @@ TEST(PatternSpeed, OtherTreeAircraftAreNotHeldToIt) {
   EXPECT_GT(open_fast_edges, 0);
 }
 
-TEST(PatternSpeed, TrafficThreateningTheEgoLeavesEverySpeedOpen) {
-  // The same downwind, with another aircraft 3 km ahead head-on (closest
-  // approach 0 m in 32 s, no move losing separation within its 20 s): the
-  // etiquette yields to separation and no move is pruned for speed; with
-  // the other ahead going the same way (closing only in 5 min), the limit is back.
+TEST(PatternSpeed, TrafficThreateningTheEgoLetsItKeepItsSpeedButNotSpeedUp) {
+  // The same downwind at 100 kt, with another aircraft 3 km ahead head-on
+  // (closest approach 0 m in 32 s, no move losing separation within its
+  // 20 s): the ego need not slow down into the conflict, so the moves up to
+  // its own 100 kt stay open, but the faster ones are still pruned; with the
+  // other ahead going the same way (closing only in 5 min), the limit is back.
   Evaluators m;
   sorts::PlannerConfig c;
   c.max_iterations = 200;
@@ -188,7 +189,14 @@ TEST(PatternSpeed, TrafficThreateningTheEgoLeavesEverySpeedOpen) {
   s.agents.push_back(fixtures::straight_agent(1, at, u::kPi, u::knots(100), 0, true));
   s.agents.push_back(fixtures::straight_agent(2, at - Eigen::Vector3d(3000.0, 0.0, 0.0), 0.0, u::knots(80), 0, false));
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
-  EXPECT_EQ(planner.plan(s).root_pruned, 0);
+  const int faster_than_100kt = fast_primitives(u::knots(100) + 0.5);
+  ASSERT_GT(faster_than_100kt, 0);
+  ASSERT_LT(faster_than_100kt, fast_primitives(c.pattern_speed.max_airspeed));
+  EXPECT_EQ(planner.plan(s).root_pruned, faster_than_100kt);
+  // Threatened while at 80 kt, below the limit: the limit itself holds.
+  s.agents[0].airspeed = u::knots(80);
+  EXPECT_EQ(planner.plan(s).root_pruned, fast_primitives(c.pattern_speed.max_airspeed));
+  s.agents[0].airspeed = u::knots(100);
   s.agents[1] = fixtures::straight_agent(2, at - Eigen::Vector3d(3000.0, 0.0, 0.0), u::kPi, u::knots(80), 0, false);
   EXPECT_EQ(planner.plan(s).root_pruned, fast_primitives(c.pattern_speed.max_airspeed));  // ahead, the same way: 5 min to close
 }
