@@ -18,8 +18,9 @@
 // would use it to stay clear. While traffic threatens the ego (another
 // aircraft's straight-line closest approach within the planner's
 // tcpa_threat_distance inside its horizon) the planner raises the limit to
-// the ego's own airspeed: it need not slow down into a conflict, but does not
-// speed up either (MctsPlanner::prepare says what each measured).
+// the ego's own airspeed (kept_speed_limit): it need not slow down into a
+// conflict, but does not speed up either (MctsPlanner::prepare says what
+// each measured).
 // The planner holds its own aircraft to it, not
 // the other tree aircraft (it does not count on other pilots keeping to it),
 // and not a departure (it climbs away).
@@ -44,6 +45,15 @@ struct PatternSpeed {
 
 // True when a move started at `start` is held to the pattern speed.
 bool in_pattern_speed_zone(const Airport& airport, const PatternSpeed& speed, const Eigen::Vector3d& start);
+
+// How much faster than an aircraft's own airspeed a move may be and still
+// count as keeping it (its measured speed is not exactly a primitive's) [m/s].
+constexpr double kKeptSpeedTolerance = 0.5;
+
+// The limit while traffic threatens the aircraft: raised to its own airspeed
+// (+ kKeptSpeedTolerance) when that is faster, so that it keeps its speed
+// but does not speed up; unchanged when off or when it is slower already.
+PatternSpeed kept_speed_limit(const PatternSpeed& speed, double own_airspeed);
 
 // Sets conflict[a] = 1 for each primitive a of `library` faster than
 // speed.max_airspeed when `start` is in the zone, but only when some

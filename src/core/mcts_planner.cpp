@@ -20,10 +20,6 @@ namespace {
 // (unlike the ground, which every aircraft keeps off).
 bool holds_to_etiquette(const AgentInput& a) { return a.is_ego && !a.departing(); }
 
-// How much faster than the ego's own airspeed a move may be and still count
-// as keeping it (its measured speed is not exactly a primitive's) [m/s].
-constexpr double kKeptSpeedTolerance = 0.5;
-
 using Clock = std::chrono::steady_clock;
 
 double elapsed_ms(const Clock::time_point& since) {
@@ -136,11 +132,8 @@ void MctsPlanner::prepare(const Situation& s) {
   // up past the limit (freeing every speed lost the limit's gain on finals).
   const bool threatened = ego_threatened(s, config_.tcpa_threat_distance, config_.horizon_s);
   field_crossing_applies_ = !threatened;
-  speed_limit_ = config_.pattern_speed;
-  if (threatened && speed_limit_.enabled()) {
-    speed_limit_.max_airspeed =
-        std::max(speed_limit_.max_airspeed, s.agents[static_cast<size_t>(ego)].airspeed + kKeptSpeedTolerance);
-  }
+  speed_limit_ = threatened ? kept_speed_limit(config_.pattern_speed, s.agents[static_cast<size_t>(ego)].airspeed)
+                            : config_.pattern_speed;
   tree_slot_.assign(static_cast<size_t>(n), -1);
   for (size_t j = 0; j < tree_agents_.size(); ++j) tree_slot_[static_cast<size_t>(tree_agents_[j])] = static_cast<int>(j);
   other_agents_.clear();

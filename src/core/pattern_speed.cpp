@@ -1,5 +1,7 @@
 #include "sorts/pattern_speed.h"
 
+#include <algorithm>
+
 #include "sorts/airport.h"
 #include "sorts/primitive_library.h"
 
@@ -26,6 +28,12 @@ int prune_pattern_speed(const Airport& airport, const PatternSpeed& speed, const
     }
   }
   return marked;
+}
+
+PatternSpeed kept_speed_limit(const PatternSpeed& speed, double own_airspeed) {
+  PatternSpeed kept = speed;
+  if (kept.enabled()) kept.max_airspeed = std::max(kept.max_airspeed, own_airspeed + kKeptSpeedTolerance);
+  return kept;
 }
 
 }  // namespace sorts

@@ -174,6 +174,15 @@ TEST(PatternSpeed, OtherTreeAircraftAreNotHeldToIt) {
   EXPECT_GT(open_fast_edges, 0);
 }
 
+TEST(PatternSpeed, TheKeptLimitIsTheOwnSpeedWhenFasterAndOtherwiseUnchanged) {
+  sorts::PatternSpeed s;
+  EXPECT_FALSE(sorts::kept_speed_limit(s, u::knots(120)).enabled());  // off stays off
+  s.max_airspeed = u::knots(85);
+  EXPECT_DOUBLE_EQ(sorts::kept_speed_limit(s, u::knots(60)).max_airspeed, u::knots(85));
+  EXPECT_DOUBLE_EQ(sorts::kept_speed_limit(s, u::knots(100)).max_airspeed, u::knots(100) + sorts::kKeptSpeedTolerance);
+  EXPECT_DOUBLE_EQ(sorts::kept_speed_limit(s, u::knots(100)).radius, s.radius);
+}
+
 TEST(PatternSpeed, TrafficThreateningTheEgoLetsItKeepItsSpeedButNotSpeedUp) {
   // The same downwind at 100 kt, with another aircraft 3 km ahead head-on
   // (closest approach 0 m in 32 s, no move losing separation within its
@@ -189,7 +198,7 @@ TEST(PatternSpeed, TrafficThreateningTheEgoLetsItKeepItsSpeedButNotSpeedUp) {
   s.agents.push_back(fixtures::straight_agent(1, at, u::kPi, u::knots(100), 0, true));
   s.agents.push_back(fixtures::straight_agent(2, at - Eigen::Vector3d(3000.0, 0.0, 0.0), 0.0, u::knots(80), 0, false));
   sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
-  const int faster_than_100kt = fast_primitives(u::knots(100) + 0.5);
+  const int faster_than_100kt = fast_primitives(u::knots(100) + sorts::kKeptSpeedTolerance);
   ASSERT_GT(faster_than_100kt, 0);
   ASSERT_LT(faster_than_100kt, fast_primitives(c.pattern_speed.max_airspeed));
   EXPECT_EQ(planner.plan(s).root_pruned, faster_than_100kt);
