@@ -171,7 +171,7 @@ struct ActionVisits {
 
 struct Decision {
   int primitive = -1;                  // the action to fly
-  bool separation_unavoidable = false; // every root action was pruned; primitive is the prior's best
+  bool separation_unavoidable = false; // every root action was pruned; primitive keeps the largest distance to the others
   std::vector<ActionVisits> top;       // the most visited root actions, best first (up to 5)
   std::vector<int> tree_agent_ids;     // ego first
   int iterations = 0;                  // simulations (each ends in a new or terminal leaf)
