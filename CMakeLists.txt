@@ -87,6 +87,7 @@ add_library(sorts_core STATIC
   src/core/tcpa.cpp
   src/core/traffic_tracks.cpp
   src/core/separation.cpp
+  src/core/cornered_escape.cpp
   src/core/terrain_clearance.cpp
   src/core/pattern_speed.cpp
   src/core/field_crossing.cpp
@@ -213,7 +214,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t test_primitive_library test_airport test_reference_path test_cost_map test_models
             test_search_tree test_separation test_tcpa test_mcts_planner test_baseline_planner
             test_planner_config test_landing test_traffic_tracks test_departure test_terrain_clearance
-            test_pattern_speed test_field_crossing)
+            test_pattern_speed test_field_crossing test_cornered_escape)
     catkin_add_gtest(${t} test/gtest/${t}.cpp)
     target_link_libraries(${t} sorts_standins sorts_core gtest_main)
     target_compile_definitions(${t} PRIVATE ${SORTS_TEST_DEFS})

@@ -16,6 +16,12 @@ planner:
   tcpa_threat_distance_m: 1000.0  # closest approach within this: a threat for the TCPA rule
   other_prediction: constant_velocity    # or: most_likely_intent (aircraft outside the tree)
   check_uncommitted_tree_agents: true    # tree aircraft not yet moved over a span fly straight on in checks
+  yield_risk_weight: 0.0          # > 0: the ego does not fully count on another tree aircraft giving way to its first
+                                  # move (that aircraft's prior share of replies that conflict with it but not with the
+                                  # ego flying straight on, times this, counts as a collision); 0: off (the paper)
+  cornered_escape: straight_on    # every move loses separation: the move furthest from everyone flying straight on;
+                                  # or: coordinated (with an autonomous aircraft it corners in turn, the pair of moves
+                                  # furthest apart; sorts/cornered_escape.h): no better at M = 3 (#14, README)
   reuse_tree: false               # keep the subtree under the decision when the next picture matches
   reuse_position_tolerance_m: 150.0
   reuse_heading_tolerance_deg: 20.0

@@ -14,4 +14,6 @@ int32[] top_visits            # ... and their visit counts
 geometry_msgs/Vector3 wind    # the wind it planned with (the picture's) [m/s]
 string traffic_runway         # the runway in use it assumed for the traffic (its goal runway unless ~traffic_runway)
 int8 cost_map_wind_sign       # the cost map's slice it valued with: that runway's (+1: 26's traffic, -1: 08's)
+bool cornered                 # every move lost separation: it flies the cornered escape (sorts/cornered_escape.h)
+int32 escape_partner          # ... coordinated with this aircraft's (its id), -1: the straight-on escape or not cornered
 int32[] coasted               # other aircraft missing from the picture (an ADS-B gap), predicted on from their last report

@@ -14,6 +14,12 @@
 //            cost map value, and the tree is general-sum).
 // New leaves are evaluated in batches: up to batch_size leaves are collected
 // with virtual loss, then one IntentModel call serves them all.
+// With yield_risk_weight > 0 the ego does not count fully on the other tree
+// aircraft giving way to its first move: the prior's share of their first
+// replies that would need that move known (they lose separation with it, not
+// with the ego flying straight on) is a chance of collision in its backup.
+// When every root move is pruned the ego is cornered and flies an escape
+// (sorts/cornered_escape.h) without searching.
 //
 // Terminal states: the ego landing on its runway (goal_value; sorts/landing.h:
 // the threshold crossed after an unbroken established final of 1/4 mile, the
@@ -56,6 +62,7 @@
 #include <vector>
 
 #include "sorts/airport.h"
+#include "sorts/cornered_escape.h"
 #include "sorts/evaluators.h"
 #include "sorts/landing_sequence.h"
 #include "sorts/primitive_library.h"
@@ -123,6 +130,23 @@ struct PlannerConfig {
   // moving now through its constant-velocity motion over that span (so the
   // ego does not count on others yielding). Off: only committed moves count.
   bool check_uncommitted_tree_agents = true;
+  // When every root move loses separation (sorts/cornered_escape.h): the move
+  // furthest from everyone flying straight on (kStraightOn, the default), or
+  // (kCoordinated) with an autonomous aircraft that corners it in turn the
+  // pair of moves that keeps both furthest apart. At M = 3 the coordinated
+  // pairs lost separation all the same (README, "Self-play results").
+  CorneredEscape cornered_escape = CorneredEscape::kStraightOn;
+  // How much the ego counts on another tree aircraft to give way to its
+  // first move. In the tree, the other aircraft's replies that would lose
+  // separation with the ego's move are pruned: it gives way. But its own
+  // planner checks against the ego flying straight on, so a reply that
+  // conflicts with the ego's move and not with its straight flight is one it
+  // may well fly. Their share of its intent prior p_theta, times this weight,
+  // is the chance that it does not give way, and the ego's value over that
+  // first move counts it as a collision with that chance. Two planners that
+  // each expected the other to give way turned into each other (README,
+  // "Self-play results"). 0: off (the paper; the default).
+  double yield_risk_weight = 0.0;  // in [0, 1]
   // Keep the subtree under the last chosen action when the next situation
   // matches one of its nodes: one primitive later (the caller flew the whole
   // primitive), same tree aircraft, the other tree aircraft's observed
@@ -171,7 +195,8 @@ struct ActionVisits {
 
 struct Decision {
   int primitive = -1;                  // the action to fly
-  bool separation_unavoidable = false; // every root action was pruned; primitive keeps the largest distance to the others
+  bool separation_unavoidable = false; // every root action was pruned; primitive is the cornered escape (PlannerConfig::cornered_escape)
+  int escape_partner = -1;             // id of the aircraft it coordinated that escape with; -1: none (straight on)
   std::vector<ActionVisits> top;       // the most visited root actions, best first (up to 5)
   std::vector<int> tree_agent_ids;     // ego first
   int iterations = 0;                  // simulations (each ends in a new or terminal leaf)
@@ -250,6 +275,10 @@ class MctsPlanner {
   ApproachProgress approach_so_far(const AgentInput& agent) const;
   // Edges, pruning, p_r; queues the node for p_theta. False when every successor is pruned.
   bool expand(int node);
+  // For batch slot `slot`: marks in yield_masks_ the moves of tree agent m
+  // (successors_, placed from its state at `node`) that lose separation with
+  // the ego's first move but not with the ego flying straight on.
+  void mark_replies_that_need_the_ego_known(int node, int m, int slot);
   void collect_moves(int node);
   // Until when `runway` is occupied for tree agent `lander` on the path to a
   // node with these tree-agent states: aircraft on it in the picture, the
@@ -305,6 +334,10 @@ class MctsPlanner {
   SuccessorTrajectories successors_;
   ObstacleSet obstacles_;
   std::vector<uint8_t> conflict_;
+  // yield_risk_weight: per batch slot, whether its node is a first reply to
+  // the ego's first move, and which of its moves need that move known.
+  std::vector<uint8_t> yield_pending_, yield_masks_, yield_scratch_;
+  ObstacleSet yield_obstacles_;
   Eigen::ArrayXd p_r_;
   std::vector<Move> moves_;  // [tree agent][step] along the path being worked on
   IntentBatch batch_;

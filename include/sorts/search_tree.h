@@ -73,6 +73,10 @@ struct Node {
   int8_t mover = 0;          // tree-agent index that chooses at this node
   NodeKind kind = NodeKind::kPending;
   TerminalReason reason = TerminalReason::kNone;
+  // The chance, as the ego sees it, that this node's mover does not give way
+  // to the ego's move just before it (PlannerConfig::yield_risk_weight):
+  // the ego's value passing up through it is mixed with a collision.
+  float yield_risk = 0.0f;
 };
 
 // S(s,a) with the given visit counts.

@@ -35,6 +35,10 @@ struct AgentInput {
   // -1 when not known (other traffic: nobody told us). Arrivals: always -1.
   int exit_direction = -1;
   bool is_ego = false;
+  // Flown by a planner of this system (AircraftState ROLE_AUTONOMOUS): a
+  // cornered SoRTS counts on it to fly the coordinated escape too
+  // (sorts/cornered_escape.h).
+  bool autonomous = false;
   // Landed and rolling out (sorts/AircraftState on_runway): the sim time at
   // which it was first seen on the runway, NaN while it flies. Such an
   // aircraft is traffic that takes no commands: it is never a tree agent,

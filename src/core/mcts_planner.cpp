@@ -50,6 +50,7 @@ void validate_config(const PlannerConfig& c) {
   if (!std::isfinite(c.decision_interval_s) || c.decision_interval_s <= 0.0) bad("decision_interval_s must be positive");
   if (!std::isfinite(c.separation.horizontal) || c.separation.horizontal <= 0.0) bad("separation must be positive");
   if (!std::isfinite(c.tcpa_threat_distance) || c.tcpa_threat_distance < 0.0) bad("tcpa_threat_distance must be >= 0");
+  if (!(c.yield_risk_weight >= 0.0 && c.yield_risk_weight <= 1.0)) bad("yield_risk_weight must be in [0, 1]");
   if (!std::isfinite(c.goal_value) || !std::isfinite(c.collision_value) || !std::isfinite(c.boundary_value)) {
     bad("terminal values must be finite");
   }
@@ -94,6 +95,10 @@ MctsPlanner::MctsPlanner(const PlannerConfig& config, const PrimitiveLibrary& li
   if (intent.history_length() < 1) throw std::invalid_argument("planner: the intent model reads no history");
   if (!(intent.history_dt() > 0.0)) throw std::invalid_argument("planner: intent history dt must be positive");
   conflict_.resize(static_cast<size_t>(library.size()));
+  const size_t slots = static_cast<size_t>(config_.batch_size) + 1;  // a batch, or the root alone
+  yield_pending_.assign(slots, 0);
+  yield_masks_.assign(slots * static_cast<size_t>(library.size()), 0);
+  yield_scratch_.assign(static_cast<size_t>(library.size()), 0);
   p_r_.resize(library.size());
   for (int r = 0; r < static_cast<int>(airport.runways.size()); ++r) circuits_.push_back(pattern_circuit(airport, r));
 }
@@ -685,9 +690,38 @@ bool MctsPlanner::expand(int node) {
   }
   current_node_ = node;
   append_history_at(si, root_time_ + library_.duration() * st.steps);
+  const int slot = static_cast<int>(batch_nodes_.size());
+  yield_pending_[static_cast<size_t>(slot)] = 0;
+  const AgentNodeState& ego = tree_.states(node)[0];
+  if (config_.yield_risk_weight > 0.0 && m != 0 && st.steps == 0 && ego.steps == 1 &&
+      ego.status == AgentStatus::kFlying) {
+    mark_replies_that_need_the_ego_known(node, m, slot);
+  }
   batch_nodes_.push_back(node);
   nd.kind = NodeKind::kPending;
   return true;
+}
+
+void MctsPlanner::mark_replies_that_need_the_ego_known(int node, int m, int slot) {
+  const int A = library_.size();
+  const AgentNodeState& st = tree_.states(node)[m];
+  const Move& first = moves_[0];  // the ego's first move (collect_moves filled the path)
+  yield_obstacles_.reset(library_.samples());
+  double* x = yield_obstacles_.add_x();
+  place_primitive(library_, first.primitive, first.start, x, yield_obstacles_.last_y(), yield_obstacles_.last_z());
+  yield_obstacles_.finish_last();
+  uint8_t* mask = yield_masks_.data() + static_cast<size_t>(slot) * A;
+  if (separation_.prune(st.position, successors_, yield_obstacles_, mask) == 0) return;  // nothing to give way to
+  // What its own planner sees of the ego: the ego flying straight on from the root.
+  const AgentNodeState& root = tree_.states(0)[0];
+  yield_obstacles_.reset(library_.samples());
+  x = yield_obstacles_.add_x();
+  constant_velocity_samples(library_, root.position, root.heading, root.airspeed, root.vertical_rate, 0.0, x,
+                            yield_obstacles_.last_y(), yield_obstacles_.last_z());
+  yield_obstacles_.finish_last();
+  separation_.prune(st.position, successors_, yield_obstacles_, yield_scratch_.data());
+  for (int a = 0; a < A; ++a) mask[a] = mask[a] && !yield_scratch_[static_cast<size_t>(a)];
+  yield_pending_[static_cast<size_t>(slot)] = 1;
 }
 
 void MctsPlanner::flush_batch() {
@@ -708,6 +742,16 @@ void MctsPlanner::flush_batch() {
       e[a].p_theta = static_cast<float>(p);
     }
     tree_.node(node).kind = NodeKind::kOpen;
+    if (yield_pending_[static_cast<size_t>(b)]) {
+      // The prior's share of the replies that need the ego's move known.
+      const uint8_t* mask = yield_masks_.data() + static_cast<size_t>(b) * A;
+      double total = 0.0, risky = 0.0;
+      for (int a = 0; a < A; ++a) {
+        total += e[a].p_theta;
+        if (mask[a]) risky += e[a].p_theta;
+      }
+      tree_.node(node).yield_risk = total > 0.0 ? static_cast<float>(config_.yield_risk_weight * risky / total) : 0.0f;
+    }
   }
   leaves_evaluated_ += n;
   for (int b = 0; b < n; ++b) {
@@ -722,8 +766,13 @@ void MctsPlanner::flush_batch() {
 }
 
 void MctsPlanner::backup(int leaf) {
-  const float* v = tree_.values(leaf);
+  float v[kMaxTreeAgents];
+  std::copy(tree_.values(leaf), tree_.values(leaf) + tree_agents_.size(), v);
+  const float collision = static_cast<float>(config_.collision_value);
   for (int c = leaf, p = tree_.node(leaf).parent; p >= 0; c = p, p = tree_.node(p).parent) {
+    // Above a reply that may not give way, the ego's value counts that chance as a collision.
+    const float risk = tree_.node(c).yield_risk;
+    if (risk > 0.0f) v[0] = (1.0f - risk) * v[0] + risk * collision;
     Node& pn = tree_.node(p);
     Edge& e = tree_.edges(p)[tree_.node(c).action];
     if (e.virtual_loss > 0) {
@@ -876,24 +925,23 @@ Decision MctsPlanner::finish(const Clock::time_point& start) {
     }
   }
   if (order.empty()) {
-    // Every action loses separation: fly the one that keeps the largest
-    // minimum distance to the others over the next primitive.
+    // Every action loses separation: the cornered escape (sorts/cornered_escape.h).
     d.separation_unavoidable = true;
-    const AgentNodeState& st = tree_.states(0)[0];
-    library_.place_all(Pose{st.position, st.heading}, successors_);
-    double best = -1.0;
-    for (int a = 0; a < A; ++a) {
-      double closest = std::numeric_limits<double>::infinity();
-      for (int o = 0; o < obstacles_.size(); ++o) {
-        for (int k = 0; k < library_.samples(); ++k) {
-          closest = std::min(closest, std::hypot(successors_.x(a, k) - obstacles_.x(o)[k],
-                                                 successors_.y(a, k) - obstacles_.y(o)[k]));
-        }
-      }
-      if (closest > best) {
-        best = closest;
-        d.primitive = a;
-      }
+    const int ego = tree_agents_[0];
+    const int partner = config_.cornered_escape == CorneredEscape::kCoordinated
+                            ? escape_partner(*situation_, ego, library_, separation_)
+                            : -1;
+    if (partner >= 0) {
+      d.primitive = coordinated_escape(*situation_, ego, partner, library_);
+      d.escape_partner = situation_->agents[static_cast<size_t>(partner)].id;
+    } else {
+      // Against the others' motion over the next primitive as the root sees
+      // it (built again: the search may have left another node's in obstacles_).
+      build_obstacles(0, 0);
+      const AgentNodeState& st = tree_.states(0)[0];
+      library_.place_all(Pose{st.position, st.heading}, successors_);
+      d.primitive =
+          widest_escape(successors_, obstacles_, config_.cornered_escape == CorneredEscape::kStraightOn).primitive;
     }
   } else {
     // Most visits; ties (e.g. a budget too small to visit all) by Q, then by prior.

@@ -92,6 +92,10 @@ PlannerConfig planner_config_from_yaml(const std::string& text, const std::strin
                            ? OtherAgentsPrediction::kMostLikelyIntent
                            : OtherAgentsPrediction::kConstantVelocity;
   k.get("check_uncommitted_tree_agents", &c.check_uncommitted_tree_agents);
+  k.number("yield_risk_weight", &c.yield_risk_weight);
+  c.cornered_escape = k.choice("cornered_escape", "straight_on", {"straight_on", "coordinated"}) == "coordinated"
+                          ? CorneredEscape::kCoordinated
+                          : CorneredEscape::kStraightOn;
   k.get("reuse_tree", &c.reuse_tree);
   k.number("reuse_position_tolerance_m", &c.reuse_position_tolerance);
   double heading_deg = units::to_deg(c.reuse_heading_tolerance);

@@ -453,6 +453,7 @@ class PlannerNode {
       in.airspeed = a.airspeed;
       in.vertical_rate = a.vertical_rate;
       in.is_ego = ego;
+      in.autonomous = a.role == sorts::AircraftState::ROLE_AUTONOMOUS;
       in.goal_runway = ego ? goal_runway_ : traffic_runway_;
       if (ego ? departing_ : departing_ids_.count(a.id) > 0) {
         in.task = sorts::Task::kDeparture;
@@ -525,6 +526,8 @@ class PlannerNode {
     tel.traffic_runway = airport_.runways[static_cast<size_t>(traffic_runway_)].name;
     tel.cost_map_wind_sign = static_cast<int8_t>(situation_.wind_sign);
     tel.coasted = coasted_;
+    tel.cornered = d.separation_unavoidable;
+    tel.escape_partner = d.escape_partner;
     for (const sorts::ActionVisits& a : d.top) {
       tel.top_actions.push_back(a.primitive);
       tel.top_visits.push_back(a.visits);

@@ -875,7 +875,9 @@ TEST(MctsPlanner, WhenEveryActionLosesSeparationItFliesTheLeastBadOne) {
   EXPECT_EQ(d.root_pruned, L().size());
   EXPECT_EQ(d.iterations, 0);
   ASSERT_GE(d.primitive, 0);
-  // It is the primitive that keeps the largest minimum distance to the other flying straight on.
+  // It is the straight-on escape (sorts/cornered_escape.h, the default): the
+  // primitive that keeps the largest minimum distance to the other flying straight on.
+  EXPECT_EQ(d.escape_partner, -1);
   auto closest = [&](int id) {
     double best = 1e18;
     for (int k = 0; k < L().samples(); ++k) {
@@ -887,6 +889,88 @@ TEST(MctsPlanner, WhenEveryActionLosesSeparationItFliesTheLeastBadOne) {
   };
   const double chosen = closest(d.primitive);
   for (int a = 0; a < L().size(); ++a) EXPECT_LE(closest(a), chosen + 1e-6);
+}
+
+TEST(MctsPlanner, YieldRiskCountsTheRepliesThatNeedTheEgosMoveKnown) {
+  // Traffic 1.5 km ahead and 700 m north of the ego's track, northbound: clear of
+  // the ego flying straight on, so its own planner would not give way to an
+  // ego that turns north towards it, as it would to one that keeps its course.
+  Models m;
+  sorts::Situation s;
+  s.agents.push_back(fixtures::straight_agent(1, {0, 3000, 700}, 0.0, 50.0, 0, true));
+  s.agents.push_back(fixtures::straight_agent(2, {1500, 3700, 700}, u::kPi / 2, 50.0, 0, false));
+  sorts::PlannerConfig c;
+  c.max_iterations = 2000;
+  c.yield_risk_weight = 1.0;
+  sorts::MctsPlanner planner(c, L(), A(), m.value, m.reference, m.intent);
+  planner.plan(s);
+  ASSERT_EQ(planner.tree_agents().size(), 2u);
+  const sorts::SearchTree& tree = planner.tree();
+  double most_towards = 0.0;
+  int away = 0;
+  for (int a = 0; a < L().size(); ++a) {
+    const int child = tree.edges(0)[a].child;
+    if (child < 0) continue;
+    const float risk = tree.node(child).yield_risk;
+    EXPECT_GE(risk, 0.0f);
+    EXPECT_LE(risk, 1.0f);
+    const double bank = L().spec(a).bank;
+    if (bank > 0.0) most_towards = std::max(most_towards, static_cast<double>(risk));  // left, towards it
+    if (bank < 0.0) {  // right, away from it: nothing it would have to give way to
+      EXPECT_EQ(risk, 0.0f) << "primitive " << a;
+      ++away;
+    }
+  }
+  EXPECT_GT(most_towards, 0.0);
+  EXPECT_GT(away, 0);
+  // Off (the default): no risk anywhere.
+  c.yield_risk_weight = 0.0;
+  sorts::MctsPlanner off(c, L(), A(), m.value, m.reference, m.intent);
+  off.plan(s);
+  for (int i = 0; i < off.tree().size(); ++i) ASSERT_EQ(off.tree().node(i).yield_risk, 0.0f);
+}
+
+TEST(MctsPlanner, TwoCorneredAutonomousAircraftFlyTheCoordinatedEscapeAndKeepSeparation) {
+  // Converging at 45 degrees, each cornered by the other: each planner, with
+  // its own picture, flies its half of the same pair of moves, which keeps
+  // them 500 m apart; each flying its straight-on escape they lose it.
+  Models m;
+  sorts::PlannerConfig c;
+  c.max_iterations = 100;
+  c.cornered_escape = sorts::CorneredEscape::kCoordinated;
+  sorts::AgentInput a = fixtures::straight_agent(1, {0, 2000, 700}, u::kPi / 2, 50.0, 0, true);
+  sorts::AgentInput b = fixtures::straight_agent(2, {300, 2800, 700}, -3 * u::kPi / 4, 50.0, 0, false);
+  a.autonomous = b.autonomous = true;
+  sorts::Situation seen_by_a, seen_by_b;
+  seen_by_a.agents = {a, b};
+  seen_by_b.agents = {b, a};  // its own picture: itself the ego, listed first
+  seen_by_b.agents[0].is_ego = true;
+  seen_by_b.agents[1].is_ego = false;
+  auto apart = [&](int pa, int pb) {
+    double closest = 1e18;
+    for (int k = 1; k < L().samples(); ++k) {
+      const double t = L().sample_time(k);
+      closest = std::min(closest, horizontal_distance(sorts::primitive_pose_at(L(), pa, a.pose, t).position,
+                                                      sorts::primitive_pose_at(L(), pb, b.pose, t).position));
+    }
+    return closest;
+  };
+  sorts::MctsPlanner planner_a(c, L(), A(), m.value, m.reference, m.intent);
+  sorts::MctsPlanner planner_b(c, L(), A(), m.value, m.reference, m.intent);
+  const sorts::Decision da = planner_a.plan(seen_by_a), db = planner_b.plan(seen_by_b);
+  ASSERT_TRUE(da.separation_unavoidable);
+  ASSERT_TRUE(db.separation_unavoidable);
+  EXPECT_EQ(da.escape_partner, 2);
+  EXPECT_EQ(db.escape_partner, 1);
+  EXPECT_GE(apart(da.primitive, db.primitive), 500.0);
+
+  c.cornered_escape = sorts::CorneredEscape::kStraightOn;
+  sorts::MctsPlanner straight_a(c, L(), A(), m.value, m.reference, m.intent);
+  sorts::MctsPlanner straight_b(c, L(), A(), m.value, m.reference, m.intent);
+  const sorts::Decision sa = straight_a.plan(seen_by_a), sb = straight_b.plan(seen_by_b);
+  EXPECT_EQ(sa.escape_partner, -1);
+  EXPECT_EQ(sb.escape_partner, -1);
+  EXPECT_LT(apart(sa.primitive, sb.primitive), 500.0);
 }
 
 namespace {

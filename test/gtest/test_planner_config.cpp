@@ -38,6 +38,8 @@ TEST(PlannerConfigYaml, CommittedFileHoldsTheDefaults) {
   EXPECT_EQ(c.tcpa_threat_distance, d.tcpa_threat_distance);
   EXPECT_EQ(c.other_prediction, d.other_prediction);
   EXPECT_EQ(c.check_uncommitted_tree_agents, d.check_uncommitted_tree_agents);
+  EXPECT_EQ(c.cornered_escape, d.cornered_escape);
+  EXPECT_EQ(c.yield_risk_weight, d.yield_risk_weight);
   EXPECT_EQ(c.reuse_tree, d.reuse_tree);
   EXPECT_EQ(c.reuse_position_tolerance, d.reuse_position_tolerance);
   EXPECT_NEAR(c.reuse_heading_tolerance, d.reuse_heading_tolerance, 1e-12);
@@ -76,12 +78,17 @@ TEST(PlannerConfigYaml, ReadsChoicesAndRosparamStyleMaps) {
   EXPECT_NEAR(p.pattern_speed.max_airspeed, 85.0 * 1852.0 / 3600.0, 1e-9);  // knots in the file, m/s inside
   EXPECT_TRUE(p.pattern_speed.enabled());
   EXPECT_FALSE(c.pattern_speed.enabled());  // off by default
+  EXPECT_EQ(c.cornered_escape, sorts::CorneredEscape::kStraightOn);
+  EXPECT_EQ(sorts::planner_config_from_yaml("cornered_escape: coordinated\n", "rosparam").cornered_escape,
+            sorts::CorneredEscape::kCoordinated);
 }
 
 TEST(PlannerConfigYaml, BadFilesNameTheKey) {
   expect_error("planner:\n  c3: 1.0\n", "planner.c3 is not a known key");
   expect_error("planner:\n  c1: fast\n", "planner.c1 has the wrong type");
   expect_error("planner:\n  tree_agents: some\n", "planner.tree_agents must be one of");
+  expect_error("planner:\n  cornered_escape: left\n", "planner.cornered_escape must be one of");
+  expect_error("planner:\n  yield_risk_weight: 1.5\n", "yield_risk_weight must be in [0, 1]");
   expect_error("planner:\n  batch_size: 0\n", "batch_size must be >= 1");
   expect_error("planner:\n  goal_established_fraction: 1.0\n", "goal_established_fraction must be in [0, 1)");
   expect_error("planner:\n  terrain_floor_angle_deg: 12\n", "terrain_floor_angle_deg must be in [0, 10)");

@@ -57,6 +57,8 @@ class PlannerNode(Recording, unittest.TestCase):
             for t in tel:
                 self.assertEqual(t.planner, "sorts")
                 self.assertGreater(t.iterations, 0)
+                self.assertFalse(t.cornered)  # it searched: some move was clear
+                self.assertEqual(t.escape_partner, -1)
                 self.assertLessEqual(t.iterations, BUDGET)
                 self.assertGreater(t.intent_calls, 0)
                 self.assertGreater(t.leaves_evaluated, 0)

@@ -106,7 +106,10 @@ class EpisodeManager:
                   "pattern_max_airspeed_kt": float(search.get("pattern_max_airspeed_kt", 0.0)),
                   "pattern_speed_radius_m": float(search.get("pattern_speed_radius_m", 3000.0)),
                   # And where they may cross the field (0: anywhere).
-                  "field_crossing_above_pattern_m": float(search.get("field_crossing_above_pattern_m", 0.0))}
+                  "field_crossing_above_pattern_m": float(search.get("field_crossing_above_pattern_m", 0.0)),
+                  # How a cornered aircraft escapes, and how much it counts on others giving way (#14).
+                  "cornered_escape": str(search.get("cornered_escape", "straight_on")),
+                  "yield_risk_weight": float(search.get("yield_risk_weight", 0.0))}
         if config["dynamics"] not in ("point_mass", "jsbsim"):
             # The simulator refuses it too, but it respawns: say so here and stop.
             raise ValueError("dynamics:=%s is not point_mass or jsbsim" % config["dynamics"])

@@ -68,6 +68,7 @@ def decision_to_lcm(msg):
     out.intent_calls, out.intent_fallbacks, out.latency_ms = msg.intent_calls, msg.intent_fallbacks, msg.latency_ms
     n = min(len(msg.top_actions), len(msg.top_visits))
     out.num_top, out.top_actions, out.top_visits = n, list(msg.top_actions[:n]), list(msg.top_visits[:n])
+    out.cornered, out.escape_partner = msg.cornered, msg.escape_partner
     return out
 
 
