@@ -1,14 +1,14 @@
 // The cornered escape: the move an aircraft flies when every move it has
 // loses separation (MctsPlanner's Decision::separation_unavoidable).
 //
-// Straight on. The escape used to keep the largest distance to the others
-// *flying straight on*. That is the best a pilot can do against traffic that
-// holds its course, but two converging aircraft are usually cornered at the
-// same decision, each then passes behind the other's straight path, i.e.
-// turns towards where the other is going, and the other does the same: in
-// the 600-episode table at b86ea7d every one of the seven pairs that lost
-// separation had turned into each other so 1-4 s before (README, "Self-play
-// results").
+// Straight on (the default). The escape keeps the largest distance to the
+// others *flying straight on*. That is the best a pilot can do against
+// traffic that holds its course, but two converging aircraft are usually
+// cornered at the same decision, and each then passes behind the other's
+// straight path, i.e. turns towards where the other is going, while the
+// other does the same (test_cornered_escape.cpp has such a pair). All seven
+// pairs that lost separation in the 600-episode table at b86ea7d were
+// cornered at the same decision 1-4 s before (README, "Self-play results").
 //
 // Coordinated. Two autonomous aircraft that corner each other (every move of
 // each loses separation with the other flying straight on) fly the pair of
@@ -20,6 +20,9 @@
 // or autonomous ones it does not corner in turn) the escape stays the
 // straight-on one. It assumes that every autonomous aircraft (AgentInput::
 // autonomous) flies this rule: SoRTS with cornered_escape: coordinated.
+// Off by default: at M = 3 the six pairs were coordinated and lost
+// separation all the same, cornered too late for any pair of moves that
+// the aircraft could fly in time (README).
 //
 // Distance is horizontal (the separation metric), at equal sample times.
 // The coordinated escape counts from the first sample after the start (at
