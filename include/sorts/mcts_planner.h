@@ -335,8 +335,12 @@ class MctsPlanner {
   ObstacleSet obstacles_;
   std::vector<uint8_t> conflict_;
   // yield_risk_weight: per batch slot, whether its node is a first reply to
-  // the ego's first move, and which of its moves need that move known.
-  std::vector<uint8_t> yield_pending_, yield_masks_, yield_scratch_;
+  // the ego's first move, and which of its moves need that move known; per
+  // tree agent, which of its moves from its root state lose separation with
+  // the ego flying straight on (the same for every first reply: computed
+  // once a decision, when first needed).
+  std::vector<uint8_t> yield_pending_, yield_masks_, yield_straight_masks_;
+  uint8_t yield_straight_ready_[kMaxTreeAgents] = {};
   ObstacleSet yield_obstacles_;
   Eigen::ArrayXd p_r_;
   std::vector<Move> moves_;  // [tree agent][step] along the path being worked on

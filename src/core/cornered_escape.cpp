@@ -119,8 +119,8 @@ int escape_partner(const Situation& s, int ego, const PrimitiveLibrary& library,
   }
   std::sort(pairs.begin(), pairs.end());
   std::vector<bool> matched(static_cast<size_t>(n), false);
-  for (const auto& [d, lo, hi, i, j] : pairs) {
-    (void)d, (void)lo, (void)hi;
+  for (const auto& pair : pairs) {
+    const int i = std::get<3>(pair), j = std::get<4>(pair);
     if (matched[static_cast<size_t>(i)] || matched[static_cast<size_t>(j)]) continue;
     if (!cornered_by(s, i, j, library, checker) || !cornered_by(s, j, i, library, checker)) continue;
     matched[static_cast<size_t>(i)] = matched[static_cast<size_t>(j)] = true;

@@ -98,7 +98,7 @@ MctsPlanner::MctsPlanner(const PlannerConfig& config, const PrimitiveLibrary& li
   const size_t slots = static_cast<size_t>(config_.batch_size) + 1;  // a batch, or the root alone
   yield_pending_.assign(slots, 0);
   yield_masks_.assign(slots * static_cast<size_t>(library.size()), 0);
-  yield_scratch_.assign(static_cast<size_t>(library.size()), 0);
+  yield_straight_masks_.assign(static_cast<size_t>(kMaxTreeAgents) * static_cast<size_t>(library.size()), 0);
   p_r_.resize(library.size());
   for (int r = 0; r < static_cast<int>(airport.runways.size()); ++r) circuits_.push_back(pattern_circuit(airport, r));
 }
@@ -110,6 +110,7 @@ MctsPlanner::~MctsPlanner() = default;
 void MctsPlanner::prepare(const Situation& s) {
   validate_situation(s, airport_);
   situation_ = &s;
+  std::fill(std::begin(yield_straight_ready_), std::end(yield_straight_ready_), 0);
   const int n = static_cast<int>(s.agents.size());
   const int ego = s.ego_index();
   tree_agents_.assign(1, ego);
@@ -712,15 +713,21 @@ void MctsPlanner::mark_replies_that_need_the_ego_known(int node, int m, int slot
   yield_obstacles_.finish_last();
   uint8_t* mask = yield_masks_.data() + static_cast<size_t>(slot) * A;
   if (separation_.prune(st.position, successors_, yield_obstacles_, mask) == 0) return;  // nothing to give way to
-  // What its own planner sees of the ego: the ego flying straight on from the root.
-  const AgentNodeState& root = tree_.states(0)[0];
-  yield_obstacles_.reset(library_.samples());
-  x = yield_obstacles_.add_x();
-  constant_velocity_samples(library_, root.position, root.heading, root.airspeed, root.vertical_rate, 0.0, x,
-                            yield_obstacles_.last_y(), yield_obstacles_.last_z());
-  yield_obstacles_.finish_last();
-  separation_.prune(st.position, successors_, yield_obstacles_, yield_scratch_.data());
-  for (int a = 0; a < A; ++a) mask[a] = mask[a] && !yield_scratch_[static_cast<size_t>(a)];
+  // What its own planner sees of the ego: the ego flying straight on from the
+  // root. It has not moved yet (st is its root state, successors_ its moves
+  // from there), so this is the same for all its first replies.
+  uint8_t* straight = yield_straight_masks_.data() + static_cast<size_t>(m) * A;
+  if (!yield_straight_ready_[m]) {
+    const AgentNodeState& root = tree_.states(0)[0];
+    yield_obstacles_.reset(library_.samples());
+    x = yield_obstacles_.add_x();
+    constant_velocity_samples(library_, root.position, root.heading, root.airspeed, root.vertical_rate, 0.0, x,
+                              yield_obstacles_.last_y(), yield_obstacles_.last_z());
+    yield_obstacles_.finish_last();
+    separation_.prune(st.position, successors_, yield_obstacles_, straight);
+    yield_straight_ready_[m] = 1;
+  }
+  for (int a = 0; a < A; ++a) mask[a] = mask[a] && !straight[a];
   yield_pending_[static_cast<size_t>(slot)] = 1;
 }
 
@@ -936,8 +943,8 @@ Decision MctsPlanner::finish(const Clock::time_point& start) {
       d.escape_partner = situation_->agents[static_cast<size_t>(partner)].id;
     } else {
       // Against the others' motion over the next primitive as the root sees
-      // it (built again: the search may have left another node's in obstacles_).
-      build_obstacles(0, 0);
+      // it: obstacles_ still holds the root's, since with every root move
+      // pruned no search ran after the root's expansion (or re-pruning).
       const AgentNodeState& st = tree_.states(0)[0];
       library_.place_all(Pose{st.position, st.heading}, successors_);
       d.primitive =
