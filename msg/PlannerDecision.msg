@@ -17,3 +17,5 @@ int8 cost_map_wind_sign       # the cost map's slice it valued with: that runway
 bool cornered                 # every move lost separation: it flies the cornered escape (sorts/cornered_escape.h)
 int32 escape_partner          # ... coordinated with this aircraft's (its id), -1: the straight-on escape or not cornered
 int32[] coasted               # other aircraft missing from the picture (an ADS-B gap), predicted on from their last report
+int32[] announced_by          # decision_order by_id: the aircraft (lower ids) whose decisions on this picture it planned with as flown
+float64 announce_wait_ms      # wall time it waited for those decisions before planning [ms] (not in latency_ms)

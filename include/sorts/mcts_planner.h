@@ -20,6 +20,10 @@
 // with the ego flying straight on) is a chance of collision in its backup.
 // When every root move is pruned the ego is cornered and flies an escape
 // (sorts/cornered_escape.h) without searching.
+// A move another aircraft's planner announced for this very picture
+// (AgentInput::announced_move; PlannerConfig::decision_order) is flown, not
+// predicted: it replaces that aircraft's straight flight over the first span
+// in every check, and in the tree it is that aircraft's only first reply.
 //
 // Terminal states: the ego landing on its runway (goal_value; sorts/landing.h:
 // the threshold crossed after an unbroken established final of 1/4 mile, the
@@ -87,6 +91,13 @@ enum class OtherAgentsPrediction {
   kMostLikelyIntent,  // chain of the intent model's most likely primitive
 };
 
+// Who decides first among autonomous aircraft (the planner node waits; the
+// core plans with whatever moves a situation announces).
+enum class DecisionOrder {
+  kIndependent,  // every planner decides from the picture alone (the paper)
+  kById,         // a lower id decides first and announces its move
+};
+
 struct PlannerConfig {
   double c1 = 2.0;  // weight of S (intent-guided exploration), paper default
   double c2 = 5.0;  // weight of R (reference path), paper default
@@ -147,6 +158,24 @@ struct PlannerConfig {
   // each expected the other to give way turned into each other (README,
   // "Self-play results"). 0: off (the paper; the default).
   double yield_risk_weight = 0.0;  // in [0, 1]
+  // Decision order (read by the planner node; here so that one constants
+  // file is one condition). kIndependent: each planner decides from the
+  // picture alone and checks its first move against the others flying
+  // straight on, so two of them can each take a move that is clear of the
+  // other's straight flight and turn into each other within one decision
+  // period: all seven losses of separation of the table at HEAD (README,
+  // "Self-play results"). kById: before deciding, a SoRTS planner waits for
+  // the decision (sorts/PlannerDecision, same picture) of every autonomous
+  // aircraft with a lower id flying within decision_order_range of its own,
+  // and plans with those moves as flown (AgentInput::announced_move), as
+  // TCAS resolves an encounter by address order: of any pair one decides
+  // knowing the other's move. It waits at most decision_order_wait_ms in all
+  // per decision; an aircraft that stayed silent is waited for again only
+  // once it is heard from. The search uses announced moves whenever a
+  // situation has them, whatever this key says.
+  DecisionOrder decision_order = DecisionOrder::kIndependent;
+  double decision_order_range = 3000.0;    // [m]: two 20 s moves at 50 m/s and d + margin
+  double decision_order_wait_ms = 4000.0;  // [ms] wall time
   // Keep the subtree under the last chosen action when the next situation
   // matches one of its nodes: one primitive later (the caller flew the whole
   // primitive), same tree aircraft, the other tree aircraft's observed
@@ -248,6 +277,10 @@ class MctsPlanner {
   void reprune_root();
   // Marks in conflict_ the successors_ (just placed for that agent) that
   // sink below the terrain floor of its runway; how many it marked.
+  // Tree agent j's announced first move (AgentInput::announced_move), -1: none.
+  int announced(int j) const {
+    return situation_->agents[static_cast<size_t>(tree_agents_[static_cast<size_t>(j)])].announced_move;
+  }
   int prune_terrain_for(int situation_index);
   // Marks the moves from `start` of tree agent `situation_index`, when it is
   // the ego and arriving, that are faster than the pattern speed; how many.
@@ -349,6 +382,7 @@ class MctsPlanner {
   PrimitiveRows intent_out_;
   int current_node_ = 0;
   bool cv_tree_agents_ = false;  // histories with tree agents flying straight on (intent chains)
+  bool any_announced_ = false;   // some aircraft of this situation announced its move
   uint64_t rng_ = 1;
   int iterations_ = 0, leaves_evaluated_ = 0, intent_calls_ = 0, max_depth_ = 0;
   long fcl_at_start_ = 0;

@@ -39,6 +39,11 @@ struct AgentInput {
   // cornered SoRTS counts on it to fly the coordinated escape too
   // (sorts/cornered_escape.h).
   bool autonomous = false;
+  // The primitive this aircraft's own planner chose for this very picture
+  // and announced before we decide (PlannerConfig::decision_order): flown
+  // from its pose now, not predicted. -1: not known (the default; every
+  // aircraft but autonomous ones deciding before us). Never the ego's.
+  int announced_move = -1;
   // Landed and rolling out (sorts/AircraftState on_runway): the sim time at
   // which it was first seen on the runway, NaN while it flies. Such an
   // aircraft is traffic that takes no commands: it is never a tree agent,

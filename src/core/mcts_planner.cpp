@@ -51,6 +51,10 @@ void validate_config(const PlannerConfig& c) {
   if (!std::isfinite(c.separation.horizontal) || c.separation.horizontal <= 0.0) bad("separation must be positive");
   if (!std::isfinite(c.tcpa_threat_distance) || c.tcpa_threat_distance < 0.0) bad("tcpa_threat_distance must be >= 0");
   if (!(c.yield_risk_weight >= 0.0 && c.yield_risk_weight <= 1.0)) bad("yield_risk_weight must be in [0, 1]");
+  if (!std::isfinite(c.decision_order_range) || c.decision_order_range <= 0.0) bad("decision_order_range_m must be positive");
+  if (!(c.decision_order_wait_ms >= 0.0 && c.decision_order_wait_ms <= 60000.0)) {
+    bad("decision_order_wait_ms must be in [0, 60000]");
+  }
   if (!std::isfinite(c.goal_value) || !std::isfinite(c.collision_value) || !std::isfinite(c.boundary_value)) {
     bad("terminal values must be finite");
   }
@@ -112,6 +116,15 @@ void MctsPlanner::prepare(const Situation& s) {
   situation_ = &s;
   std::fill(std::begin(yield_straight_ready_), std::end(yield_straight_ready_), 0);
   const int n = static_cast<int>(s.agents.size());
+  any_announced_ = false;
+  for (const AgentInput& a : s.agents) {
+    if (a.announced_move >= library_.size()) {
+      throw std::invalid_argument("planner: aircraft " + std::to_string(a.id) + " announced move " +
+                                  std::to_string(a.announced_move) + ", not in the library (" +
+                                  std::to_string(library_.size()) + " primitives)");
+    }
+    any_announced_ = any_announced_ || a.announced_move >= 0;
+  }
   const int ego = s.ego_index();
   tree_agents_.assign(1, ego);
   if (config_.tree_agents == TreeAgentsRule::kAll) {
@@ -198,6 +211,20 @@ void MctsPlanner::predict_others() {
   other_samples_.assign(other_agents_.size() * per_agent, 0.0);
   for (size_t o = 0; o < other_agents_.size(); ++o) {
     const AgentInput& a = situation_->agents[static_cast<size_t>(other_agents_[o])];
+    if (a.announced_move >= 0) {
+      // Its move over the first span is known; straight on after it, at
+      // that move's airspeed and vertical rate.
+      const PrimitiveSpec& p = library_.spec(a.announced_move);
+      const Pose end = library_.end_pose(a.announced_move, a.pose);
+      double* x = other_samples_.data() + o * per_agent;
+      place_primitive(library_, a.announced_move, a.pose, x, x + S, x + 2 * S);
+      for (int k = 1; k < max_steps_; ++k) {
+        x = other_samples_.data() + o * per_agent + static_cast<size_t>(k) * 3 * S;
+        constant_velocity_samples(library_, end.position, end.heading, p.airspeed, p.vertical_rate, D * (k - 1), x,
+                                  x + S, x + 2 * S);
+      }
+      continue;
+    }
     for (int k = 0; k < max_steps_; ++k) {
       double* x = other_samples_.data() + o * per_agent + static_cast<size_t>(k) * 3 * S;
       constant_velocity_samples(library_, a.pose.position, a.pose.heading, a.airspeed, a.vertical_rate, D * k, x,
@@ -220,9 +247,11 @@ void MctsPlanner::predict_others() {
     ++intent_calls_;
     for (size_t o = 0; o < other_agents_.size(); ++o) {
       // An aircraft on the runway rolls on (its constant-velocity samples).
-      if (situation_->agents[static_cast<size_t>(other_agents_[o])].on_runway()) continue;
+      const AgentInput& a = situation_->agents[static_cast<size_t>(other_agents_[o])];
+      if (a.on_runway()) continue;
       int best = 0;
       intent_out_.row(static_cast<Eigen::Index>(o)).maxCoeff(&best);
+      if (k == 0 && a.announced_move >= 0) best = a.announced_move;  // known, not predicted
       double* x = other_samples_.data() + o * per_agent + static_cast<size_t>(k) * 3 * S;
       place_primitive(library_, best, poses[o], x, x + S, x + 2 * S);
       poses[o] = library_.end_pose(best, poses[o]);
@@ -536,6 +565,11 @@ void MctsPlanner::build_obstacles(int node, int mover) {
       const Move& mv = moves_[static_cast<size_t>(j) * max_steps_ + k];
       double* x = obstacles_.add_x();
       place_primitive(library_, mv.primitive, mv.start, x, obstacles_.last_y(), obstacles_.last_z());
+    } else if (k == 0 && announced(j) >= 0) {
+      // Not moved in the tree yet, but its first move is known: it flies it.
+      double* x = obstacles_.add_x();
+      place_primitive(library_, announced(j), Pose{st[j].position, st[j].heading}, x, obstacles_.last_y(),
+                      obstacles_.last_z());
     } else if (config_.check_uncommitted_tree_agents) {
       double* x = obstacles_.add_x();
       constant_velocity_samples(library_, st[j].position, st[j].heading, st[j].airspeed, st[j].vertical_rate, 0.0,
@@ -561,6 +595,8 @@ void MctsPlanner::build_obstacles(int node, int mover) {
 
 bool MctsPlanner::try_reuse(const Situation& s) {
   if (!prev_valid_ || prev_choice_ < 0 || tree_.size() == 0) return false;
+  // The kept subtree explored replies that an announced move now rules out.
+  if (any_announced_) return false;
   std::vector<int> ids;
   for (int j : tree_agents_) ids.push_back(s.agents[static_cast<size_t>(j)].id);
   if (ids != prev_ids_) return false;
@@ -670,7 +706,12 @@ bool MctsPlanner::expand(int node) {
   Edge* e = tree_.edges(node);
   const int A = library_.size();
   for (int a = 0; a < A; ++a) e[a].pruned = conflict_[static_cast<size_t>(a)];
-  if (conflicts == A) {
+  const int known = st.steps == 0 ? announced(m) : -1;
+  if (known >= 0) {
+    // Its first move was announced: it is what it flies, whatever it meets
+    // (its planner checked it against the aircraft it knew of).
+    for (int a = 0; a < A; ++a) e[a].pruned = a != known;
+  } else if (conflicts == A) {
     nd.kind = NodeKind::kTerminal;
     nd.reason = TerminalReason::kLossOfSeparation;
     std::fill(tree_.values(node), tree_.values(node) + tree_agents_.size(), static_cast<float>(config_.collision_value));
@@ -694,7 +735,7 @@ bool MctsPlanner::expand(int node) {
   const int slot = static_cast<int>(batch_nodes_.size());
   yield_pending_[static_cast<size_t>(slot)] = 0;
   const AgentNodeState& ego = tree_.states(node)[0];
-  if (config_.yield_risk_weight > 0.0 && m != 0 && st.steps == 0 && ego.steps == 1 &&
+  if (config_.yield_risk_weight > 0.0 && m != 0 && known < 0 && st.steps == 0 && ego.steps == 1 &&
       ego.status == AgentStatus::kFlying) {
     mark_replies_that_need_the_ego_known(node, m, slot);
   }

@@ -96,6 +96,11 @@ PlannerConfig planner_config_from_yaml(const std::string& text, const std::strin
   c.cornered_escape = k.choice("cornered_escape", "straight_on", {"straight_on", "coordinated"}) == "coordinated"
                           ? CorneredEscape::kCoordinated
                           : CorneredEscape::kStraightOn;
+  c.decision_order = k.choice("decision_order", "independent", {"independent", "by_id"}) == "by_id"
+                         ? DecisionOrder::kById
+                         : DecisionOrder::kIndependent;
+  k.number("decision_order_range_m", &c.decision_order_range);
+  k.number("decision_order_wait_ms", &c.decision_order_wait_ms);
   k.get("reuse_tree", &c.reuse_tree);
   k.number("reuse_position_tolerance_m", &c.reuse_position_tolerance);
   double heading_deg = units::to_deg(c.reuse_heading_tolerance);

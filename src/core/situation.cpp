@@ -114,6 +114,10 @@ void validate_situation(const Situation& s, const Airport& airport) {
     if (a.departing() && a.is_ego && a.exit_direction == -1) {
       fail(a, i, "is the ego and departing without an exit direction: the planner needs to know where it leaves");
     }
+    // The library's size is the planner's to check (MctsPlanner::prepare).
+    if (a.announced_move < -1) fail(a, i, "has an announced move " + std::to_string(a.announced_move) + " (-1: none)");
+    if (a.announced_move >= 0 && a.is_ego) fail(a, i, "is the ego with an announced move: its move is ours to choose");
+    if (a.announced_move >= 0 && a.on_runway()) fail(a, i, "is on the runway with an announced move: it takes no moves");
   }
 }
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include <dynamic_reconfigure/server.h>
+#include <ros/callback_queue.h>
 #include <ros/package.h>
 #include <ros/ros.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -226,6 +228,21 @@ class PlannerNode {
     command_pub_ = nh_.advertise<sorts::AircraftCommand>("/aircraft_command", 10);
     decision_pub_ = nh_.advertise<sorts::PlannerDecision>("/planner_decision", 10);
     markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/planner_tree_markers", 2);
+    // The other planners' decisions, for decision_order: by_id (fixed at
+    // start: dynamic_reconfigure does not change it). On a queue of their
+    // own, read only while a decision waits for them: the spinner thread is
+    // busy planning then. Subscribed before /traffic, so that the first
+    // decision of the run finds the other planners connected.
+    if (planner_kind_ == "sorts" && config_.decision_order == sorts::DecisionOrder::kById) {
+      ros::SubscribeOptions announce;
+      announce.initByFullCallbackType<sorts::PlannerDecision::ConstPtr>(
+          "/planner_decision", 100, [this](const sorts::PlannerDecision::ConstPtr& m) { on_announcement(*m); });
+      announce.callback_queue = &announce_queue_;
+      announce.transport_hints = ros::TransportHints().tcpNoDelay();
+      announce_sub_ = nh_.subscribe(announce);
+      ROS_INFO("sorts_planner %d: decision order by id: waits up to %.0f ms for the decisions of lower ids within %.0f m",
+               aircraft_id_, config_.decision_order_wait_ms, config_.decision_order_range);
+    }
 
     // dynamic_reconfigure in ~config/planner: its parameters are
     // ~config/planner/c1, ..., the same rosparams as the file's keys.
@@ -342,6 +359,64 @@ class PlannerNode {
     }
     tracks_.observe(t, observed_);
     if (msg->decision) decide(*msg);
+  }
+
+  // Another planner's decision: its aircraft's move for that picture.
+  void on_announcement(const sorts::PlannerDecision& m) {
+    if (m.aircraft_id == aircraft_id_) return;
+    announced_[m.aircraft_id] = Announcement{m.header.stamp, m.primitive_id};
+    if (silent_.erase(m.aircraft_id) > 0) {
+      ROS_INFO("sorts_planner %d: aircraft %d's planner announces its decisions again", aircraft_id_, m.aircraft_id);
+    }
+  }
+
+  // decision_order: by_id. Every autonomous aircraft with a lower id flying
+  // within decision_order_range decides first: wait (wall time, at most
+  // decision_order_wait_ms for all of them) for its decision on this
+  // picture, and plan with its move as flown. One that does not answer in
+  // time is flown straight on (as with decision_order: independent) and not
+  // waited for again until its planner is heard from.
+  void take_announced_moves(const ros::Time& stamp) {
+    announced_by_.clear();
+    announce_wait_ms_ = 0.0;
+    if (planner_kind_ != "sorts" || config_.decision_order != sorts::DecisionOrder::kById) return;
+    const sorts::AgentInput* ego = nullptr;
+    for (const sorts::AgentInput& a : situation_.agents) {
+      if (a.is_ego) ego = &a;
+    }
+    if (ego == nullptr) return;
+    const ros::WallTime begin = ros::WallTime::now();
+    const ros::WallTime until = begin + ros::WallDuration(config_.decision_order_wait_ms / 1000.0);
+    announce_queue_.callAvailable();
+    for (sorts::AgentInput& a : situation_.agents) {
+      if (a.is_ego || !a.autonomous || a.id > aircraft_id_ || a.on_runway()) continue;
+      if (std::find(coasted_.begin(), coasted_.end(), a.id) != coasted_.end()) continue;  // not in this picture
+      if ((a.pose.position - ego->pose.position).head<2>().norm() > config_.decision_order_range) continue;
+      auto have = [&] {
+        const auto it = announced_.find(a.id);
+        return it != announced_.end() && it->second.stamp == stamp;
+      };
+      while (!have() && silent_.count(a.id) == 0 && ros::ok() && ros::WallTime::now() < until) {
+        announce_queue_.callAvailable(ros::WallDuration(0.002));
+      }
+      if (!have()) {
+        if (silent_.insert(a.id).second) {
+          ROS_WARN("sorts_planner %d: no decision from aircraft %d's planner for the picture at %.1f s within %.0f ms; "
+                   "it counts as flying straight on until its planner is heard from again",
+                   aircraft_id_, a.id, stamp.toSec(), config_.decision_order_wait_ms);
+        }
+        continue;
+      }
+      const int move = announced_[a.id].primitive;
+      if (move < 0 || move >= library_->size()) {
+        ROS_WARN_THROTTLE(10.0, "sorts_planner %d: aircraft %d announced primitive %d, not in the library; ignored",
+                          aircraft_id_, a.id, move);
+        continue;
+      }
+      a.announced_move = move;
+      announced_by_.push_back(a.id);
+    }
+    announce_wait_ms_ = (ros::WallTime::now() - begin).toSec() * 1000.0;
   }
 
   // Low over the field and climbing: what a departure's first report looks
@@ -487,6 +562,7 @@ class PlannerNode {
     ego_absent_ = false;
     ego_landed_ = false;
     ego_rolling_ = false;
+    take_announced_moves(msg.header.stamp);
     intent_->begin_decision();
     sorts::Decision d;
     try {
@@ -528,6 +604,8 @@ class PlannerNode {
     tel.coasted = coasted_;
     tel.cornered = d.separation_unavoidable;
     tel.escape_partner = d.escape_partner;
+    tel.announced_by = announced_by_;
+    tel.announce_wait_ms = announce_wait_ms_;
     for (const sorts::ActionVisits& a : d.top) {
       tel.top_actions.push_back(a.primitive);
       tel.top_visits.push_back(a.visits);
@@ -618,6 +696,17 @@ class PlannerNode {
   sorts::Situation situation_;
   ros::Publisher command_pub_, decision_pub_, markers_pub_;
   ros::Subscriber traffic_sub_;
+  // decision_order: by_id (take_announced_moves).
+  struct Announcement {
+    ros::Time stamp;  // the picture decided on
+    int primitive = -1;
+  };
+  ros::CallbackQueue announce_queue_;
+  ros::Subscriber announce_sub_;
+  std::map<int, Announcement> announced_;  // the latest decision heard from each other planner
+  std::unordered_set<int> silent_;         // planners that missed a wait, not waited for until heard from
+  std::vector<int32_t> announced_by_;      // whose moves the last decision planned with
+  double announce_wait_ms_ = 0.0;
 };
 
 }  // namespace

@@ -930,6 +930,123 @@ TEST(MctsPlanner, YieldRiskCountsTheRepliesThatNeedTheEgosMoveKnown) {
   for (int i = 0; i < off.tree().size(); ++i) ASSERT_EQ(off.tree().node(i).yield_risk, 0.0f);
 }
 
+namespace {
+
+// p_theta that puts nearly all its mass on one primitive, for every aircraft.
+struct FavouredMove : sorts::IntentModel {
+  explicit FavouredMove(int move) : move(move) {}
+  int move;
+  int history_length() const override { return 10; }
+  void predict(const sorts::IntentBatch& batch, Eigen::Ref<sorts::PrimitiveRows> out) override {
+    for (int n = 0; n < batch.size(); ++n) {
+      for (int a = 0; a < L().size(); ++a) out(n, a) = a == move ? 500.0 : 1.0;
+    }
+  }
+};
+
+// Two autonomous aircraft eastbound side by side, 1.5 km apart, each
+// planner's prior turning its aircraft hard towards the other (120 kt,
+// 30 deg of bank): one such turn is clear of the other flying straight on,
+// both together are not. Each planner decides every 10 s and flies 10 s of
+// its move; with by_id the second decides with the first's move announced
+// (as the planner node does with decision_order: by_id). Their closest
+// approach over `steps` decisions [m], and the cornered decisions.
+double closest_of_two_turning_in(bool by_id, int steps, int* cornered) {
+  FlatValue value;
+  FlatReference reference;
+  FavouredMove right(fixtures::primitive_id(u::knots(120), u::deg(-30.0), 0.0));
+  FavouredMove left(fixtures::primitive_id(u::knots(120), u::deg(30.0), 0.0));
+  sorts::PlannerConfig c;
+  c.max_iterations = 300;
+  sorts::MctsPlanner north(c, L(), A(), value, reference, right), south(c, L(), A(), value, reference, left);
+  std::vector<sorts::AgentInput> ac = {fixtures::straight_agent(1, {-3000, 4750, 700}, 0.0, u::knots(120), 0, false),
+                                       fixtures::straight_agent(2, {-3000, 3250, 700}, 0.0, u::knots(120), 0, false)};
+  for (sorts::AgentInput& a : ac) a.autonomous = true;
+  std::vector<Eigen::Vector3d> t1, t2;
+  *cornered = 0;
+  for (int step = 0; step < steps; ++step) {
+    sorts::Situation s;
+    s.time = 10.0 * step;
+    s.agents = ac;
+    s.agents[0].is_ego = true;
+    const sorts::Decision d1 = north.plan(s);
+    s.agents[0].is_ego = false;
+    s.agents[1].is_ego = true;
+    if (by_id) s.agents[0].announced_move = d1.primitive;
+    const sorts::Decision d2 = south.plan(s);
+    *cornered += d1.separation_unavoidable + d2.separation_unavoidable;
+    fixtures::fly(ac[0], d1.primitive, 10.0, &t1);
+    fixtures::fly(ac[1], d2.primitive, 10.0, &t2);
+  }
+  double closest = 1e18;
+  for (size_t k = 0; k < t1.size(); ++k) closest = std::min(closest, horizontal_distance(t1[k], t2[k]));
+  return closest;
+}
+
+}  // namespace
+
+TEST(MctsPlanner, DecidingByIdTheSecondPlansWithTheFirstsMoveAndTheyKeepSeparation) {
+  int cornered = 0;
+  // Independently each turns in (its move clear of the other flying straight
+  // on); 10 s later both are cornered and they lose separation (447 m), as
+  // the pairs of the table at HEAD did.
+  EXPECT_LT(closest_of_two_turning_in(false, 6, &cornered), 500.0);
+  EXPECT_GT(cornered, 0);
+  // The second, knowing the first's move, turns away from it (1355 m).
+  EXPECT_GT(closest_of_two_turning_in(true, 6, &cornered), 500.0);
+  EXPECT_EQ(cornered, 0);
+}
+
+TEST(MctsPlanner, AnAnnouncedMoveIsTheOnlyFirstReplyAndConstrainsTheRoot) {
+  // Aircraft 2 announced a hard left turn towards the ego's track: the ego's
+  // moves that lose separation with that turn are pruned at the root
+  // (flying straight on, aircraft 2 would not have pruned them), and in the
+  // tree aircraft 2's first reply is that move and no other.
+  Models m;
+  sorts::Situation s;
+  s.agents.push_back(fixtures::straight_agent(1, {0, 3000, 700}, 0.0, 50.0, 0, true));
+  s.agents.push_back(fixtures::straight_agent(2, {1500, 2200, 700}, u::kPi / 2, 50.0, 0, false));
+  s.agents[1].autonomous = true;
+  sorts::PlannerConfig c;
+  c.max_iterations = 500;
+  sorts::MctsPlanner unknown(c, L(), A(), m.value, m.reference, m.intent);
+  unknown.plan(s);
+  const int turn = fixtures::primitive_id(u::knots(100), u::deg(30.0), 0.0);
+  s.agents[1].announced_move = turn;
+  sorts::MctsPlanner known(c, L(), A(), m.value, m.reference, m.intent);
+  const sorts::Decision d = known.plan(s);
+  ASSERT_EQ(known.tree_agents().size(), 2u);
+  int newly_pruned = 0;
+  for (int a = 0; a < L().size(); ++a) {
+    if (known.tree().edges(0)[a].pruned && !unknown.tree().edges(0)[a].pruned) ++newly_pruned;
+    if (known.tree().edges(0)[a].pruned) continue;
+    // A move left open keeps separation with the turn (at equal times; the
+    // check itself is stricter, between swept segments).
+    for (int k = 0; k < L().samples(); ++k) {
+      const double t = L().sample_time(k);
+      EXPECT_GE(horizontal_distance(sorts::primitive_pose_at(L(), a, s.agents[0].pose, t).position,
+                                    sorts::primitive_pose_at(L(), turn, s.agents[1].pose, t).position),
+                c.separation.horizontal)
+          << "primitive " << a << " at " << t << " s";
+    }
+  }
+  EXPECT_GT(newly_pruned, 0);
+  EXPECT_FALSE(known.tree().edges(0)[d.primitive].pruned);
+  for (int a = 0; a < L().size(); ++a) {
+    const int child = known.tree().edges(0)[a].child;
+    if (child < 0 || known.tree().node(child).first_edge < 0) continue;
+    for (int r = 0; r < L().size(); ++r) {
+      EXPECT_EQ(known.tree().edges(child)[r].pruned, r != turn) << "ego move " << a << ", reply " << r;
+    }
+  }
+  // Out of the library, on the ego, or on an aircraft on the runway: refused.
+  s.agents[1].announced_move = L().size();
+  EXPECT_THROW(known.plan(s), std::invalid_argument);
+  s.agents[1].announced_move = -1;
+  s.agents[0].announced_move = turn;
+  EXPECT_THROW(known.plan(s), std::invalid_argument);
+}
+
 TEST(MctsPlanner, TwoCorneredAutonomousAircraftFlyTheCoordinatedEscapeAndKeepSeparation) {
   // Converging at 45 degrees, each cornered by the other: each planner, with
   // its own picture, flies its half of the same pair of moves, which keeps

@@ -40,6 +40,9 @@ TEST(PlannerConfigYaml, CommittedFileHoldsTheDefaults) {
   EXPECT_EQ(c.check_uncommitted_tree_agents, d.check_uncommitted_tree_agents);
   EXPECT_EQ(c.cornered_escape, d.cornered_escape);
   EXPECT_EQ(c.yield_risk_weight, d.yield_risk_weight);
+  EXPECT_EQ(c.decision_order, d.decision_order);
+  EXPECT_EQ(c.decision_order_range, d.decision_order_range);
+  EXPECT_EQ(c.decision_order_wait_ms, d.decision_order_wait_ms);
   EXPECT_EQ(c.reuse_tree, d.reuse_tree);
   EXPECT_EQ(c.reuse_position_tolerance, d.reuse_position_tolerance);
   EXPECT_NEAR(c.reuse_heading_tolerance, d.reuse_heading_tolerance, 1e-12);
@@ -81,6 +84,12 @@ TEST(PlannerConfigYaml, ReadsChoicesAndRosparamStyleMaps) {
   EXPECT_EQ(c.cornered_escape, sorts::CorneredEscape::kStraightOn);
   EXPECT_EQ(sorts::planner_config_from_yaml("cornered_escape: coordinated\n", "rosparam").cornered_escape,
             sorts::CorneredEscape::kCoordinated);
+  EXPECT_EQ(c.decision_order, sorts::DecisionOrder::kIndependent);
+  const sorts::PlannerConfig o = sorts::planner_config_from_yaml(
+      "decision_order: by_id\ndecision_order_range_m: 2500\ndecision_order_wait_ms: 1500\n", "rosparam");
+  EXPECT_EQ(o.decision_order, sorts::DecisionOrder::kById);
+  EXPECT_EQ(o.decision_order_range, 2500.0);
+  EXPECT_EQ(o.decision_order_wait_ms, 1500.0);
 }
 
 TEST(PlannerConfigYaml, BadFilesNameTheKey) {
@@ -89,6 +98,9 @@ TEST(PlannerConfigYaml, BadFilesNameTheKey) {
   expect_error("planner:\n  tree_agents: some\n", "planner.tree_agents must be one of");
   expect_error("planner:\n  cornered_escape: left\n", "planner.cornered_escape must be one of");
   expect_error("planner:\n  yield_risk_weight: 1.5\n", "yield_risk_weight must be in [0, 1]");
+  expect_error("planner:\n  decision_order: first\n", "planner.decision_order must be one of");
+  expect_error("planner:\n  decision_order_range_m: 0\n", "decision_order_range_m must be positive");
+  expect_error("planner:\n  decision_order_wait_ms: -1\n", "decision_order_wait_ms must be in [0, 60000]");
   expect_error("planner:\n  batch_size: 0\n", "batch_size must be >= 1");
   expect_error("planner:\n  goal_established_fraction: 1.0\n", "goal_established_fraction must be in [0, 1)");
   expect_error("planner:\n  terrain_floor_angle_deg: 12\n", "terrain_floor_angle_deg must be in [0, 10)");

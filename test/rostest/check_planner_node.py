@@ -59,6 +59,7 @@ class PlannerNode(Recording, unittest.TestCase):
                 self.assertGreater(t.iterations, 0)
                 self.assertFalse(t.cornered)  # it searched: some move was clear
                 self.assertEqual(t.escape_partner, -1)
+                self.assertEqual(list(t.announced_by), [])  # decision_order: independent, the default
                 self.assertLessEqual(t.iterations, BUDGET)
                 self.assertGreater(t.intent_calls, 0)
                 self.assertGreater(t.leaves_evaluated, 0)

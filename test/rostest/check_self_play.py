@@ -18,6 +18,10 @@ runway was clear); ~dynamics: the flight dynamics config.json must record
 ("": not checked), with ~runway_margin_s the planners' margin and
 ~terrain_threshold_height_m their final approach floor over the threshold
 that it records;
+~decision_order: "by_id": config.json records it, and in each episode's
+LCM log aircraft 0 never waited for anyone while every other aircraft
+decided some pictures with the moves of all lower ids announced for that
+very picture (each listed id decided it too); "": not checked;
 ~timeout: wall seconds to wait."""
 import csv
 import json
@@ -28,6 +32,8 @@ import unittest
 
 import rospy
 import rostest
+
+from sorts.viz import event_log
 
 
 class SelfPlay(unittest.TestCase):
@@ -101,6 +107,22 @@ class SelfPlay(unittest.TestCase):
                 self.assertTrue(all(g >= occupancy for g in gaps),
                                 "episode %d: landings at %s s, closer than the %.0f s the runway stays occupied"
                                 % (e, landings, occupancy))
+        if rospy.get_param("~decision_order", "") == "by_id":
+            with open(os.path.join(out, "config.json")) as f:
+                self.assertEqual(json.load(f)["decision_order"], "by_id")
+            for e in range(episodes):
+                decisions = event_log.read(os.path.join(out, "episodes", "ep_%04d.lcm" % e))["PLANNER_DECISION"]
+                decided = {(d.aircraft_id, d.utime) for d in decisions}
+                for i in range(agents):
+                    own = [d for d in decisions if d.aircraft_id == i]
+                    announced = [d for d in own if d.num_announced > 0]
+                    for d in announced:
+                        self.assertTrue(all(j < i and (j, d.utime) in decided for j in d.announced_by), d.announced_by)
+                    if i == 0:
+                        self.assertEqual(announced, [], "aircraft 0 decides first: it waits for nobody")
+                    else:
+                        self.assertTrue(any(sorted(d.announced_by) == list(range(i)) for d in announced),
+                                        "episode %d: aircraft %d never decided with the lower ids' moves" % (e, i))
         for e in range(episodes):
             for suffix in ("_tracks.csv", ".lcm", ".png"):
                 self.assertTrue(os.path.isfile(os.path.join(out, "episodes", "ep_%04d%s" % (e, suffix))))

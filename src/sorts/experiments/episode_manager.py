@@ -109,7 +109,9 @@ class EpisodeManager:
                   "field_crossing_above_pattern_m": float(search.get("field_crossing_above_pattern_m", 0.0)),
                   # How a cornered aircraft escapes, and how much it counts on others giving way (#14).
                   "cornered_escape": str(search.get("cornered_escape", "straight_on")),
-                  "yield_risk_weight": float(search.get("yield_risk_weight", 0.0))}
+                  "yield_risk_weight": float(search.get("yield_risk_weight", 0.0)),
+                  # Whether a lower id decides first and announces its move (#14).
+                  "decision_order": str(search.get("decision_order", "independent"))}
         if config["dynamics"] not in ("point_mass", "jsbsim"):
             # The simulator refuses it too, but it respawns: say so here and stop.
             raise ValueError("dynamics:=%s is not point_mass or jsbsim" % config["dynamics"])

@@ -69,6 +69,8 @@ def decision_to_lcm(msg):
     n = min(len(msg.top_actions), len(msg.top_visits))
     out.num_top, out.top_actions, out.top_visits = n, list(msg.top_actions[:n]), list(msg.top_visits[:n])
     out.cornered, out.escape_partner = msg.cornered, msg.escape_partner
+    out.num_announced, out.announced_by = len(msg.announced_by), list(msg.announced_by)
+    out.announce_wait_ms = msg.announce_wait_ms
     return out
 
 
