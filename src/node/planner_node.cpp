@@ -439,6 +439,10 @@ class PlannerNode {
     intent_->reset_stats();  // intent_fallbacks counts this episode's decisions
     seen_.clear();
     departing_ids_.clear();
+    // Decisions of the last episode (its stamps come round again); those of
+    // this one still wait in the queue. A silent planner stays silent until
+    // it is heard from.
+    announced_.clear();
     rebuild_planners();
     goal_unread_ = true;
   }
