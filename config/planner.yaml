@@ -24,9 +24,11 @@ planner:
                                   # furthest apart; sorts/cornered_escape.h): no better at M = 3 (#14, README)
   decision_order: independent     # or: by_id (a SoRTS planner waits for the decisions of the autonomous aircraft with
                                   # lower ids within decision_order_range_m and plans with their moves as flown, TCAS-like:
-                                  # of any pair one decides knowing the other's move; #14, README)
+                                  # of any pair one decides knowing the other's move; at M = 3 100 % landed, no LS, against
+                                  # 95.3 % and six pairs independent; #14, README)
   decision_order_range_m: 3000.0  # ... those further away cannot reach it within one move
-  decision_order_wait_ms: 4000.0  # ... at most this long in all per decision (wall); a silent one flies straight on
+  decision_order_wait_ms: 4000.0  # ... at most this long in all per decision (wall; below the simulator's decision deadline);
+                                  # one that stays silent flies straight on, not waited for again that episode
   reuse_tree: false               # keep the subtree under the decision when the next picture matches
   reuse_position_tolerance_m: 150.0
   reuse_heading_tolerance_deg: 20.0

@@ -170,9 +170,10 @@ struct PlannerConfig {
   // and plans with those moves as flown (AgentInput::announced_move), as
   // TCAS resolves an encounter by address order: of any pair one decides
   // knowing the other's move. It waits at most decision_order_wait_ms in all
-  // per decision; an aircraft that stayed silent is waited for again only
-  // once it is heard from. The search uses announced moves whenever a
-  // situation has them, whatever this key says.
+  // per decision; an aircraft that stayed silent is not waited for again in
+  // that episode. The search uses announced moves whenever a situation has
+  // them, whatever this key says (a coordinated cornered escape does not
+  // pair with such an aircraft: its move is known).
   DecisionOrder decision_order = DecisionOrder::kIndependent;
   double decision_order_range = 3000.0;    // [m]: two 20 s moves at 50 m/s and d + margin
   double decision_order_wait_ms = 4000.0;  // [ms] wall time

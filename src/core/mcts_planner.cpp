@@ -976,9 +976,12 @@ Decision MctsPlanner::finish(const Clock::time_point& start) {
     // Every action loses separation: the cornered escape (sorts/cornered_escape.h).
     d.separation_unavoidable = true;
     const int ego = tree_agents_[0];
-    const int partner = config_.cornered_escape == CorneredEscape::kCoordinated
-                            ? escape_partner(*situation_, ego, library_, separation_)
-                            : -1;
+    int partner = config_.cornered_escape == CorneredEscape::kCoordinated
+                      ? escape_partner(*situation_, ego, library_, separation_)
+                      : -1;
+    // A partner that announced its move has flown its part already: the
+    // escape is the widest against that move (in obstacles_).
+    if (partner >= 0 && situation_->agents[static_cast<size_t>(partner)].announced_move >= 0) partner = -1;
     if (partner >= 0) {
       d.primitive = coordinated_escape(*situation_, ego, partner, library_);
       d.escape_partner = situation_->agents[static_cast<size_t>(partner)].id;

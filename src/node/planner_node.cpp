@@ -365,9 +365,6 @@ class PlannerNode {
   void on_announcement(const sorts::PlannerDecision& m) {
     if (m.aircraft_id == aircraft_id_) return;
     announced_[m.aircraft_id] = Announcement{m.header.stamp, m.primitive_id};
-    if (silent_.erase(m.aircraft_id) > 0) {
-      ROS_INFO("sorts_planner %d: aircraft %d's planner announces its decisions again", aircraft_id_, m.aircraft_id);
-    }
   }
 
   // decision_order: by_id. Every autonomous aircraft with a lower id flying
@@ -375,7 +372,9 @@ class PlannerNode {
   // decision_order_wait_ms for all of them) for its decision on this
   // picture, and plan with its move as flown. One that does not answer in
   // time is flown straight on (as with decision_order: independent) and not
-  // waited for again until its planner is heard from.
+  // waited for again this episode (a planner that is always slower than the
+  // wait would cost it at every decision); its move is still used when it
+  // happens to be there in time.
   void take_announced_moves(const ros::Time& stamp) {
     announced_by_.clear();
     announce_wait_ms_ = 0.0;
@@ -402,7 +401,7 @@ class PlannerNode {
       if (!have()) {
         if (silent_.insert(a.id).second) {
           ROS_WARN("sorts_planner %d: no decision from aircraft %d's planner for the picture at %.1f s within %.0f ms; "
-                   "it counts as flying straight on until its planner is heard from again",
+                   "it counts as flying straight on, not waited for again this episode",
                    aircraft_id_, a.id, stamp.toSec(), config_.decision_order_wait_ms);
         }
         continue;
@@ -439,10 +438,13 @@ class PlannerNode {
     intent_->reset_stats();  // intent_fallbacks counts this episode's decisions
     seen_.clear();
     departing_ids_.clear();
-    // Decisions of the last episode (its stamps come round again); those of
-    // this one still wait in the queue. A silent planner stays silent until
-    // it is heard from.
+    // Decisions heard in the last episode (its stamps come round again; one
+    // still queued from it could match only a picture of an aircraft whose
+    // planner has not decided since, as each decision replaces the last).
+    // Those of this one may wait in the queue already. Every planner is
+    // waited for again.
     announced_.clear();
+    silent_.clear();
     rebuild_planners();
     goal_unread_ = true;
   }
@@ -708,7 +710,7 @@ class PlannerNode {
   ros::CallbackQueue announce_queue_;
   ros::Subscriber announce_sub_;
   std::map<int, Announcement> announced_;  // the latest decision heard from each other planner
-  std::unordered_set<int> silent_;         // planners that missed a wait, not waited for until heard from
+  std::unordered_set<int> silent_;         // planners that missed a wait, not waited for again this episode
   std::vector<int32_t> announced_by_;      // whose moves the last decision planned with
   double announce_wait_ms_ = 0.0;
 };

@@ -1032,19 +1032,77 @@ TEST(MctsPlanner, AnAnnouncedMoveIsTheOnlyFirstReplyAndConstrainsTheRoot) {
   }
   EXPECT_GT(newly_pruned, 0);
   EXPECT_FALSE(known.tree().edges(0)[d.primitive].pruned);
+  int replies_seen = 0;
   for (int a = 0; a < L().size(); ++a) {
     const int child = known.tree().edges(0)[a].child;
     if (child < 0 || known.tree().node(child).first_edge < 0) continue;
+    ++replies_seen;
     for (int r = 0; r < L().size(); ++r) {
       EXPECT_EQ(known.tree().edges(child)[r].pruned, r != turn) << "ego move " << a << ", reply " << r;
     }
   }
-  // Out of the library, on the ego, or on an aircraft on the runway: refused.
+  EXPECT_GT(replies_seen, 0);
+  // Out of the library or below -1, on the ego, or on an aircraft on the runway: refused.
+  auto refused = [&](const sorts::Situation& bad) {
+    try {
+      known.plan(bad);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what()).find("announced move") != std::string::npos;
+    }
+    return false;
+  };
   s.agents[1].announced_move = L().size();
-  EXPECT_THROW(known.plan(s), std::invalid_argument);
+  EXPECT_TRUE(refused(s));
+  s.agents[1].announced_move = -2;
+  EXPECT_TRUE(refused(s));
   s.agents[1].announced_move = -1;
   s.agents[0].announced_move = turn;
-  EXPECT_THROW(known.plan(s), std::invalid_argument);
+  EXPECT_TRUE(refused(s));
+  s.agents[0].announced_move = -1;
+  s.agents[1].landed_at = 0.0;
+  s.agents[1].announced_move = turn;
+  EXPECT_TRUE(refused(s));
+}
+
+TEST(MctsPlanner, AnAnnouncedMoveOfAnAircraftOutsideTheTreeConstrainsTheRoot) {
+  // Aircraft 3, 1.05 km south of the ego's track and westbound, is no threat
+  // flying straight on (aircraft 2, head-on 6 km ahead, is the tree's), but
+  // it announced a right turn north across the ego's track: the ego flying
+  // straight on would meet it there, and that move is pruned, whichever way
+  // aircraft outside the tree are predicted after the first span.
+  for (const auto prediction :
+       {sorts::OtherAgentsPrediction::kConstantVelocity, sorts::OtherAgentsPrediction::kMostLikelyIntent}) {
+    Models m;
+    sorts::Situation s;
+    s.agents.push_back(fixtures::straight_agent(1, {0, 3000, 700}, 0.0, u::knots(100), 0, true));
+    s.agents.push_back(fixtures::straight_agent(2, {6000, 3100, 700}, u::kPi, u::knots(100), 0, false));
+    s.agents.push_back(fixtures::straight_agent(3, {1500, 1950, 700}, u::kPi, u::knots(100), 0, false));
+    s.agents[2].autonomous = true;
+    sorts::PlannerConfig c;
+    c.max_iterations = 200;
+    c.other_prediction = prediction;
+    const int straight = fixtures::primitive_id(u::knots(100), 0.0, 0.0);
+    const int turn = fixtures::primitive_id(u::knots(100), u::deg(-30.0), 0.0);
+    sorts::MctsPlanner unknown(c, L(), A(), m.value, m.reference, m.intent);
+    unknown.plan(s);
+    ASSERT_EQ(unknown.tree_agents(), (std::vector<int>{0, 1}));
+    EXPECT_FALSE(unknown.tree().edges(0)[straight].pruned);
+    s.agents[2].announced_move = turn;
+    sorts::MctsPlanner known(c, L(), A(), m.value, m.reference, m.intent);
+    known.plan(s);
+    ASSERT_EQ(known.tree_agents(), (std::vector<int>{0, 1}));
+    EXPECT_TRUE(known.tree().edges(0)[straight].pruned);
+    for (int a = 0; a < L().size(); ++a) {
+      if (known.tree().edges(0)[a].pruned) continue;
+      for (int k = 0; k < L().samples(); ++k) {
+        const double t = L().sample_time(k);
+        EXPECT_GE(horizontal_distance(sorts::primitive_pose_at(L(), a, s.agents[0].pose, t).position,
+                                      sorts::primitive_pose_at(L(), turn, s.agents[2].pose, t).position),
+                  c.separation.horizontal)
+            << "primitive " << a << " at " << t << " s";
+      }
+    }
+  }
 }
 
 TEST(MctsPlanner, TwoCorneredAutonomousAircraftFlyTheCoordinatedEscapeAndKeepSeparation) {

@@ -20,8 +20,8 @@ runway was clear); ~dynamics: the flight dynamics config.json must record
 that it records;
 ~decision_order: "by_id": config.json records it, and in each episode's
 LCM log aircraft 0 never waited for anyone while every other aircraft
-decided some pictures with the moves of all lower ids announced for that
-very picture (each listed id decided it too); "": not checked;
+decided each picture with the moves of exactly the lower ids that decided
+it within 3 km, and some with all of them; "": not checked;
 ~timeout: wall seconds to wait."""
 import csv
 import json
@@ -111,13 +111,22 @@ class SelfPlay(unittest.TestCase):
             with open(os.path.join(out, "config.json")) as f:
                 self.assertEqual(json.load(f)["decision_order"], "by_id")
             for e in range(episodes):
-                decisions = event_log.read(os.path.join(out, "episodes", "ep_%04d.lcm" % e))["PLANNER_DECISION"]
+                log = event_log.read(os.path.join(out, "episodes", "ep_%04d.lcm" % e))
+                decisions = log["PLANNER_DECISION"]
                 decided = {(d.aircraft_id, d.utime) for d in decisions}
+                where = {p.utime: {a.id: a.position for a in p.aircraft} for p in log["TRAFFIC"]}
                 for i in range(agents):
                     own = [d for d in decisions if d.aircraft_id == i]
                     announced = [d for d in own if d.num_announced > 0]
                     for d in announced:
                         self.assertTrue(all(j < i and (j, d.utime) in decided for j in d.announced_by), d.announced_by)
+                    for d in own:
+                        # Every lower id that decided the same picture within 3 km
+                        # (decision_order_range_m) was waited for, in time.
+                        me = where[d.utime][i]
+                        near = [j for j in range(i) if (j, d.utime) in decided
+                                and math.hypot(where[d.utime][j][0] - me[0], where[d.utime][j][1] - me[1]) <= 3000.0]
+                        self.assertEqual(sorted(d.announced_by), near, "aircraft %d at %.0f s" % (i, d.utime * 1e-6))
                     if i == 0:
                         self.assertEqual(announced, [], "aircraft 0 decides first: it waits for nobody")
                     else:

@@ -16,6 +16,7 @@ Event timestamps (`utime`) are sim time in microseconds.
 
 import collections
 import os
+import warnings
 
 import lcm
 import numpy as np
@@ -99,19 +100,31 @@ class EventLogWriter:
 
 def read(path):
     """{channel: [decoded message, ...]} of a log, in file order. Unknown
-    channels are skipped; a corrupt file raises ValueError naming it."""
+    channels are skipped, and so are the events of a known channel written
+    with another version of its type (their LCM fingerprint is not today's,
+    e.g. PLANNER_DECISION in logs from before a field was added): the other
+    channels of such a log stay readable, and a warning counts what was
+    skipped. A corrupt file raises ValueError naming it."""
     if not os.path.isfile(path):
         raise FileNotFoundError("%s: no such LCM log" % path)
     out = collections.defaultdict(list)
+    other_version = collections.Counter()
     try:
         log = lcm.EventLog(path, "r")
         for event in log:
             kind = CHANNELS.get(event.channel)
-            if kind is not None:
-                out[event.channel].append(kind.decode(event.data))
+            if kind is None:
+                continue
+            if event.data[:8] != kind._get_packed_fingerprint():
+                other_version[event.channel] += 1
+                continue
+            out[event.channel].append(kind.decode(event.data))
         log.close()
     except (IOError, ValueError) as e:
         raise ValueError("%s: not a readable LCM log: %s" % (path, e)) from None
+    if other_version:
+        warnings.warn("%s: skipped %s, written with another version of the message type"
+                      % (path, ", ".join("%d %s events" % (n, c) for c, n in sorted(other_version.items()))))
     return out
 
 

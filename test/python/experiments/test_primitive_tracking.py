@@ -5,6 +5,7 @@ far the aircraft was from where each primitive said it would be."""
 import math
 import os
 
+import lcm
 import numpy as np
 import pytest
 
@@ -89,3 +90,31 @@ def test_folders_without_logs_and_unreadable_logs(library, tmp_path):
     s = primitive_tracking.summarise(library, str(tmp_path))
     assert s["unreadable"] == ["ep_0000.lcm"] and s["commands"] == 0 and s["error_m"]["median"] is None
     assert np.isfinite(s["episodes"])
+
+
+def test_a_log_with_an_older_decision_type_keeps_its_other_channels(library, kbtp, tmp_path):
+    # A PLANNER_DECISION event as a log from before a field was added holds
+    # it (another fingerprint): it is skipped with a warning, and the
+    # pictures and commands of the same log still give the tracking figures.
+    path = str(tmp_path / "episodes" / "ep_0000.lcm")
+    sequence = [library.id(1, 4, 3), library.id(1, 6, 3)]
+    fly_and_log(library, kbtp, str(tmp_path / "flown.lcm"), sequence)
+    flown = lcm.EventLog(str(tmp_path / "flown.lcm"), "r")
+    os.makedirs(str(tmp_path / "episodes"))
+    log = lcm.EventLog(path, "w")
+    for event in flown:
+        log.write_event(event.timestamp, event.channel, event.data)
+    flown.close()
+    decision = sorts_lcm.planner_decision_t()
+    decision.aircraft_id, decision.planner = 3, "sorts"
+    data = bytearray(decision.encode())
+    data[0] ^= 0xFF  # another version of the type: its fingerprint differs
+    log.write_event(0, "PLANNER_DECISION", bytes(data))
+    log.write_event(1, "PLANNER_DECISION", decision.encode())
+    log.close()
+    with pytest.warns(UserWarning, match="skipped 1 PLANNER_DECISION events, written with another version"):
+        log = event_log.read(path)
+    assert len(log["PLANNER_DECISION"]) == 1 and log["PLANNER_DECISION"][0].aircraft_id == 3
+    assert len(primitive_tracking.command_errors(library, log)) == len(sequence)
+    with pytest.warns(UserWarning):
+        assert primitive_tracking.summarise(library, str(tmp_path))["unreadable"] == []
