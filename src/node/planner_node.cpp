@@ -379,18 +379,14 @@ class PlannerNode {
     announced_by_.clear();
     announce_wait_ms_ = 0.0;
     if (planner_kind_ != "sorts" || config_.decision_order != sorts::DecisionOrder::kById) return;
-    const sorts::AgentInput* ego = nullptr;
-    for (const sorts::AgentInput& a : situation_.agents) {
-      if (a.is_ego) ego = &a;
-    }
-    if (ego == nullptr) return;
+    const Eigen::Vector3d own = situation_.agents[static_cast<size_t>(situation_.ego_index())].pose.position;
     const ros::WallTime begin = ros::WallTime::now();
     const ros::WallTime until = begin + ros::WallDuration(config_.decision_order_wait_ms / 1000.0);
     announce_queue_.callAvailable();
     for (sorts::AgentInput& a : situation_.agents) {
       if (a.is_ego || !a.autonomous || a.id > aircraft_id_ || a.on_runway()) continue;
       if (std::find(coasted_.begin(), coasted_.end(), a.id) != coasted_.end()) continue;  // not in this picture
-      if ((a.pose.position - ego->pose.position).head<2>().norm() > config_.decision_order_range) continue;
+      if ((a.pose.position - own).head<2>().norm() > config_.decision_order_range) continue;
       auto have = [&] {
         const auto it = announced_.find(a.id);
         return it != announced_.end() && it->second.stamp == stamp;

@@ -944,6 +944,20 @@ struct FavouredMove : sorts::IntentModel {
   }
 };
 
+// The closest two primitives flown from two poses come at equal sample
+// times [m]: a move the planner leaves open against another aircraft's
+// known move keeps separation so (its check is stricter, between swept
+// segments).
+double closest_at_equal_times(int pa, const sorts::Pose& a, int pb, const sorts::Pose& b) {
+  double closest = 1e18;
+  for (int k = 0; k < L().samples(); ++k) {
+    const double t = L().sample_time(k);
+    closest = std::min(closest, horizontal_distance(sorts::primitive_pose_at(L(), pa, a, t).position,
+                                                    sorts::primitive_pose_at(L(), pb, b, t).position));
+  }
+  return closest;
+}
+
 // Two autonomous aircraft eastbound side by side, 1.5 km apart, each
 // planner's prior turning its aircraft hard towards the other (120 kt,
 // 30 deg of bank): one such turn is clear of the other flying straight on,
@@ -1020,15 +1034,8 @@ TEST(MctsPlanner, AnAnnouncedMoveIsTheOnlyFirstReplyAndConstrainsTheRoot) {
   for (int a = 0; a < L().size(); ++a) {
     if (known.tree().edges(0)[a].pruned && !unknown.tree().edges(0)[a].pruned) ++newly_pruned;
     if (known.tree().edges(0)[a].pruned) continue;
-    // A move left open keeps separation with the turn (at equal times; the
-    // check itself is stricter, between swept segments).
-    for (int k = 0; k < L().samples(); ++k) {
-      const double t = L().sample_time(k);
-      EXPECT_GE(horizontal_distance(sorts::primitive_pose_at(L(), a, s.agents[0].pose, t).position,
-                                    sorts::primitive_pose_at(L(), turn, s.agents[1].pose, t).position),
-                c.separation.horizontal)
-          << "primitive " << a << " at " << t << " s";
-    }
+    EXPECT_GE(closest_at_equal_times(a, s.agents[0].pose, turn, s.agents[1].pose), c.separation.horizontal)
+        << "primitive " << a;
   }
   EXPECT_GT(newly_pruned, 0);
   EXPECT_FALSE(known.tree().edges(0)[d.primitive].pruned);
@@ -1094,13 +1101,8 @@ TEST(MctsPlanner, AnAnnouncedMoveOfAnAircraftOutsideTheTreeConstrainsTheRoot) {
     EXPECT_TRUE(known.tree().edges(0)[straight].pruned);
     for (int a = 0; a < L().size(); ++a) {
       if (known.tree().edges(0)[a].pruned) continue;
-      for (int k = 0; k < L().samples(); ++k) {
-        const double t = L().sample_time(k);
-        EXPECT_GE(horizontal_distance(sorts::primitive_pose_at(L(), a, s.agents[0].pose, t).position,
-                                      sorts::primitive_pose_at(L(), turn, s.agents[2].pose, t).position),
-                  c.separation.horizontal)
-            << "primitive " << a << " at " << t << " s";
-      }
+      EXPECT_GE(closest_at_equal_times(a, s.agents[0].pose, turn, s.agents[2].pose), c.separation.horizontal)
+          << "primitive " << a;
     }
   }
 }
