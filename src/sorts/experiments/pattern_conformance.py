@@ -61,6 +61,15 @@ experiments write them and TrajAir records them):
   where a track on short final would otherwise be measured to the real
   track's last point). None without a real arrival for the pair or without
   samples within 4 km.
+- **the real pilots' own spread** (the reference row): each real arrival's
+  distance, by the same measure, to the real arrival of the *other*
+  runway whose picture is the same - its entry direction and track turned
+  onto this runway's final (`runway_transform`: the same along-track and
+  pattern-side offsets from the threshold; for KBTP's 08/26, both left
+  traffic, a half turn about the runway's midpoint, so N to 26 meets S to
+  08). Two pilots flying the same approach: the distance a planner that
+  flew "like a pilot", but not like that one pilot, would be expected to
+  keep (on TrajAir median 0.64 km, p90 1.05 km).
 
 Every figure is computed on the track up to the sample where it lands by
 the definition (a roll-out after it does not count); a track that does not
@@ -127,6 +136,62 @@ def is_straight_in(airport, runway, entry):
         return None
     approach_side = airport.runways[runway].landing_heading + math.pi
     return abs(float(track_labels.wrap(names[entry] - approach_side))) < math.radians(STRAIGHT_IN_MAX_DEG)
+
+
+def runway_transform(airport, from_runway, to_runway):
+    """(move, entry): `move` maps map-frame points (N, 2+) around runway index
+    `from_runway` to the same place relative to `to_runway` - the same
+    distance along its landing direction from its threshold and the same
+    distance towards its pattern side (a rotation, or a reflection where the
+    two runways' traffic sides differ); other columns (altitude) are kept.
+    `entry` maps an entry direction's name to the name whose bearing the
+    moved bearing matches within 1 deg, or None."""
+    a, b = airport.runways[from_runway], airport.runways[to_runway]
+    frame_a = np.array([a.direction(), a.pattern_normal()], float)  # rows: along, towards the pattern
+    frame_b = np.array([b.direction(), b.pattern_normal()], float)
+    turn = frame_b.T @ frame_a                                       # map offsets -> map offsets
+    thr_a, thr_b = np.asarray(a.threshold, float), np.asarray(b.threshold, float)
+
+    def move(points):
+        out = np.array(points, float, copy=True)
+        out[:, :2] = (out[:, :2] - thr_a) @ turn.T + thr_b
+        return out
+
+    bearings = {e.name: e.bearing for e in airport.entry_directions}
+
+    def entry(name):
+        if name not in bearings:
+            return None
+        d = turn @ np.array([math.cos(bearings[name]), math.sin(bearings[name])])
+        moved = math.atan2(d[1], d[0])
+        for other, bearing in bearings.items():
+            if abs(float(track_labels.wrap(bearing - moved))) < math.radians(1.0):
+                return other
+        return None
+
+    return move, entry
+
+
+def counterparts(airport, real):
+    """{(entry, runway): (name of the counterpart, distance [m])} over the
+    real arrivals (`real`: load_real_arrivals' dict): for each, the real
+    arrival to another runway whose entry direction `runway_transform`
+    turns into this one's, moved onto this runway, and its distance to this
+    arrival (real_distance_m, to this arrival continued to the gate). Pairs
+    without a counterpart, or whose distance is not measured, are left out."""
+    out = {}
+    for (entry, r), arrival in real.items():
+        for (other_entry, other_r), other in sorted(real.items(), key=lambda kv: kv[1].name):
+            if other_r == r:
+                continue
+            move, turn_entry = runway_transform(airport, other_r, r)
+            if turn_entry(other_entry) != entry:
+                continue
+            d = real_distance_m(airport, move(other.xyz), arrival.judged)
+            if d is not None:
+                out[(entry, r)] = (other.name, d)
+                break
+    return out
 
 
 def _final_frame(airport, runway, xy):
@@ -380,15 +445,20 @@ def summarise(airport, folder, real=None, per_aircraft=False):
 
 def reference_row(airport, real, per_track=False):
     """The same figures for the real arrivals themselves (`real`:
-    load_real_arrivals' dict): each judged with recorded=True; the distance
-    to the real arrival is not measured (0 by definition), so
-    "real_distance_km" has n = 0. per_track: also "tracks", one dict each."""
+    load_real_arrivals' dict): each judged with recorded=True. Its distance
+    to itself would be 0, so "real_distance_km" is the real pilots' spread
+    instead: each arrival's distance to its counterpart on the other runway
+    (`counterparts`; n counts the arrivals that have one). per_track: also
+    "tracks", one dict each, with "counterpart" (a track name or None)."""
     found, rows = [], []
+    pairs = counterparts(airport, real)
     for (entry, r), arrival in sorted(real.items(), key=lambda kv: kv[1].name):
         xyz = arrival.xyz
         a = approach(airport, r, np.arange(len(xyz), dtype=float), xyz, entry=entry, recorded=True)
+        other, distance = pairs.get((entry, r), (None, None))
+        a = dataclasses.replace(a, real_distance_m=distance)
         found.append(a)
-        rows.append(_as_row(a, track=arrival.name, runway=airport.runways[r].name, entry=entry))
+        rows.append(_as_row(a, track=arrival.name, runway=airport.runways[r].name, entry=entry, counterpart=other))
     out = figures(found)
     if per_track:
         out["tracks"] = rows

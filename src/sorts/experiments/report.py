@@ -138,11 +138,13 @@ def table(results, reference=None):
             + _approach_cells(approach, _median_and(approach.get("real_distance_km")))
             + ["%.1f" % paper if paper is not None else "n/a"]))
     if reference is not None:
-        # Not an experiment: no outcomes, no reference path; its distance to
-        # itself is 0 by definition, so it is not shown.
+        # Not an experiment: no outcomes, no reference path. Its distance to
+        # itself would be 0: the cell is the pilots' spread (to the other
+        # runway's arrival of the same picture), "-" without such pairs.
+        spread = reference.get("real_distance_km") or {}
         lines.append(_row(["-", "real pilots (TrajAir, %d arrival%s)" % (reference["landed"], "" if reference["landed"] == 1 else "s")]
                           + ["-"] * (9 if conditions else 8)
-                          + _approach_cells(reference, "-") + ["-"]))
+                          + _approach_cells(reference, _median_and(spread) if spread.get("n") else "-") + ["-"]))
     return "\n".join(lines)
 
 
@@ -165,6 +167,12 @@ def notes(results, reference=None, real_dir=None):
         out.append("Real arrivals: %s%s." % (real_dir, "" if reference is None else
                                              "; their row is each real arrival judged like the landings "
                                              "(tracks that end before the threshold continued to it)"))
+        spread = (reference or {}).get("real_distance_km") or {}
+        if spread.get("n"):
+            out.append("The real pilots' to real arrival is their own spread: each real arrival's distance to "
+                       "the other runway's real arrival of the same picture (its entry direction and track turned "
+                       "onto this runway's final; %d of %d have one), i.e. what two pilots flying the same approach "
+                       "keep between them." % (spread["n"], reference["landed"]))
     for m in results:
         if m.get("departing_aircraft"):
             dep, wrong = m["departure_success_rate"], (m.get("wrong_exit_rate") or {}).get("count", 0)

@@ -154,6 +154,44 @@ def write_real(folder, offset_m=300.0):
     return str(folder)
 
 
+def test_the_runway_transform_turns_one_runways_picture_into_the_others(kbtp):
+    r08, r26 = kbtp.runway_index("08"), kbtp.runway_index("26")
+    move, entry = pc.runway_transform(kbtp, r26, r08)
+    # 26's threshold lands on 08's; 2 km out on 26's final and 1.4 km to its
+    # pattern side (south) is 2 km out on 08's and 1.4 km to its (north).
+    points = np.array([[R26_X, 0.0, 400.0], [R26_X + 2000.0, -1400.0, 700.0]])
+    np.testing.assert_allclose(move(points), [[0.0, 0.0, 400.0], [-2000.0, 1400.0, 700.0]], atol=1e-9)
+    back, back_entry = pc.runway_transform(kbtp, r08, r26)
+    np.testing.assert_allclose(back(move(points)), points, atol=1e-9)
+    assert [entry(n) for n in ("N", "NE", "E", "SW")] == ["S", "SW", "W", "NE"]
+    assert back_entry(entry("NW")) == "NW" and entry("QQ") is None
+
+
+def test_the_real_pilots_spread_is_to_the_other_runways_arrival_of_the_same_picture(tmp_path, kbtp):
+    # write_real's E-to-26 arrival and a W-to-08 one: the same straight-in
+    # picture on the two runways.
+    folder = write_real(tmp_path / "real", offset_m=300.0)
+    x = np.arange(-9000.0, 300.0, SPEED)
+    with open(os.path.join(folder, "arrival_from_W_to_08.csv"), "w") as f:
+        f.write("x_km,y_km,z_km\n")
+        for xi in x:
+            f.write("%.5f,%.5f,%.5f\n" % (xi / 1e3, -0.2, 0.7))
+    real = pc.load_real_arrivals(kbtp, folder)
+    ref = pc.reference_row(kbtp, real, per_track=True)
+    rows = {t["track"]: t for t in ref["tracks"]}
+    assert rows["arrival_from_E_to_26"]["counterpart"] == "arrival_from_W_to_08"
+    # E to 26 flies 300 m north of 26's centreline, away from its pattern
+    # side (south); turned onto 08 that is 300 m south, away from 08's
+    # (north), where W to 08 flies 200 m south: 100 m apart, both ways.
+    assert rows["arrival_from_E_to_26"]["real_distance_m"] == pytest.approx(100.0, abs=1.0)
+    assert rows["arrival_from_W_to_08"]["real_distance_m"] == pytest.approx(100.0, abs=1.0)
+    assert ref["real_distance_km"]["n"] == 2
+    # A runway without the other runway's arrival of the same picture has no spread.
+    os.remove(os.path.join(folder, "arrival_from_W_to_08.csv"))
+    alone = pc.reference_row(kbtp, pc.load_real_arrivals(kbtp, folder), per_track=True)
+    assert alone["tracks"][0]["counterpart"] is None and alone["real_distance_km"]["n"] == 0
+
+
 def test_a_go_around_is_a_missed_approach_and_the_landing_is_not(kbtp):
     r = kbtp.runway_index("26")
     pat, field = kbtp.pattern_altitude_msl(), kbtp.field_elevation
@@ -233,8 +271,17 @@ def test_the_real_arrivals_reference_row(kbtp, real_arrivals):
     assert ref["flew_downwind"]["value"] >= 0.7
     assert 1.0 <= ref["established_final_km"]["median"] <= 2.5
     assert ref["established_final_km"]["p10"] >= kbtp.landing.min_established / 1e3 - 1e-9
-    # The distance of a real arrival to itself is not measured (0 by definition).
-    assert ref["real_distance_km"]["n"] == 0
+    # Its distance column is the pilots' spread: each arrival against the
+    # other runway's arrival of the same picture (N to 26 meets S to 08).
+    pairs = {t["track"]: t["counterpart"] for t in ref["tracks"]}
+    assert pairs["arrival_from_N_to_26"] == "arrival_from_S_to_08"
+    assert pairs["arrival_from_E_to_26"] == "arrival_from_W_to_08" and pairs["arrival_from_W_to_08"] == "arrival_from_E_to_26"
+    assert ref["real_distance_km"]["n"] == 16
+    spread = {t["track"]: t["real_distance_m"] for t in ref["tracks"]}
+    # The two straight-ins fly the same line; pattern entries differ by
+    # hundreds of metres between two pilots.
+    assert spread["arrival_from_E_to_26"] < 50.0 and spread["arrival_from_W_to_08"] < 50.0
+    assert 0.4 <= ref["real_distance_km"]["median"] <= 0.9
     # Measured against itself the distance would be 0: the polyline distance has no bias.
     a = real_arrivals[("NE", kbtp.runway_index("26"))]
     assert pc.real_distance_m(kbtp, a.xyz, a.judged) == pytest.approx(0.0, abs=1e-6)
