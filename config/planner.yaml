@@ -22,10 +22,11 @@ planner:
   cornered_escape: straight_on    # every move loses separation: the move furthest from everyone flying straight on;
                                   # or: coordinated (with an autonomous aircraft it corners in turn, the pair of moves
                                   # furthest apart; sorts/cornered_escape.h): no better at M = 3 (#14, README)
-  decision_order: independent     # or: by_id (a SoRTS planner waits for the decisions of the autonomous aircraft with
-                                  # lower ids within decision_order_range_m and plans with their moves as flown, TCAS-like:
-                                  # of any pair one decides knowing the other's move; at M = 3 100 % landed, no LS, against
-                                  # 95.3 % and six pairs independent; #14, README)
+  decision_order: by_id           # or: independent (the paper: each planner decides from the picture alone, checking its
+                                  # first move against the others flying straight on). by_id: a SoRTS planner waits for the
+                                  # decisions of the autonomous aircraft with lower ids within decision_order_range_m and
+                                  # plans with their moves as flown, TCAS-like: of any pair one decides knowing the other's
+                                  # move (paired seeds at M = 2, 3, 4: README, "Self-play results"; #14)
   decision_order_range_m: 3000.0  # ... those further away cannot reach it within one move
   decision_order_wait_ms: 4000.0  # ... at most this long in all per decision (wall; below the simulator's decision deadline);
                                   # one that stays silent flies straight on, not waited for again that episode

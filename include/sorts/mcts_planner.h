@@ -173,8 +173,10 @@ struct PlannerConfig {
   // per decision; an aircraft that stayed silent is not waited for again in
   // that episode. The search uses announced moves whenever a situation has
   // them, whatever this key says (a coordinated cornered escape does not
-  // pair with such an aircraft: its move is known).
-  DecisionOrder decision_order = DecisionOrder::kIndependent;
+  // pair with such an aircraft: its move is known). kById is the default
+  // since it was measured on the table's paired seeds at M = 2, 3, 4
+  // (README, "Self-play results"); kIndependent is the paper's.
+  DecisionOrder decision_order = DecisionOrder::kById;
   double decision_order_range = 3000.0;    // [m]: two 20 s moves at 50 m/s and d + margin
   double decision_order_wait_ms = 4000.0;  // [ms] wall time
   // Keep the subtree under the last chosen action when the next situation

@@ -96,7 +96,7 @@ PlannerConfig planner_config_from_yaml(const std::string& text, const std::strin
   c.cornered_escape = k.choice("cornered_escape", "straight_on", {"straight_on", "coordinated"}) == "coordinated"
                           ? CorneredEscape::kCoordinated
                           : CorneredEscape::kStraightOn;
-  c.decision_order = k.choice("decision_order", "independent", {"independent", "by_id"}) == "by_id"
+  c.decision_order = k.choice("decision_order", "by_id", {"by_id", "independent"}) == "by_id"
                          ? DecisionOrder::kById
                          : DecisionOrder::kIndependent;
   k.number("decision_order_range_m", &c.decision_order_range);

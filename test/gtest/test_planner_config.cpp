@@ -84,7 +84,9 @@ TEST(PlannerConfigYaml, ReadsChoicesAndRosparamStyleMaps) {
   EXPECT_EQ(c.cornered_escape, sorts::CorneredEscape::kStraightOn);
   EXPECT_EQ(sorts::planner_config_from_yaml("cornered_escape: coordinated\n", "rosparam").cornered_escape,
             sorts::CorneredEscape::kCoordinated);
-  EXPECT_EQ(c.decision_order, sorts::DecisionOrder::kIndependent);
+  EXPECT_EQ(c.decision_order, sorts::DecisionOrder::kById);  // the default since #14 measured it
+  EXPECT_EQ(sorts::planner_config_from_yaml("decision_order: independent\n", "rosparam").decision_order,
+            sorts::DecisionOrder::kIndependent);
   const sorts::PlannerConfig o = sorts::planner_config_from_yaml(
       "decision_order: by_id\ndecision_order_range_m: 2500\ndecision_order_wait_ms: 1500\n", "rosparam");
   EXPECT_EQ(o.decision_order, sorts::DecisionOrder::kById);

@@ -59,7 +59,8 @@ class PlannerNode(Recording, unittest.TestCase):
                 self.assertGreater(t.iterations, 0)
                 self.assertFalse(t.cornered)  # it searched: some move was clear
                 self.assertEqual(t.escape_partner, -1)
-                self.assertEqual(list(t.announced_by), [])  # decision_order: independent, the default
+                # decision_order: by_id, the default: only a lower id is waited for.
+                self.assertTrue(all(j < i for j in t.announced_by), list(t.announced_by))
                 self.assertLessEqual(t.iterations, BUDGET)
                 self.assertGreater(t.intent_calls, 0)
                 self.assertGreater(t.leaves_evaluated, 0)

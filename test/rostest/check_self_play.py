@@ -21,7 +21,8 @@ that it records;
 ~decision_order: "by_id": config.json records it, and in each episode's
 LCM log aircraft 0 never waited for anyone while every other aircraft
 decided each picture with the moves of exactly the lower ids that decided
-it within 3 km, and some with all of them; "": not checked;
+it within 3 km, and some with all of them; "independent": config.json
+records it and no decision waited for anyone; "": not checked;
 ~timeout: wall seconds to wait."""
 import csv
 import json
@@ -107,6 +108,14 @@ class SelfPlay(unittest.TestCase):
                 self.assertTrue(all(g >= occupancy for g in gaps),
                                 "episode %d: landings at %s s, closer than the %.0f s the runway stays occupied"
                                 % (e, landings, occupancy))
+        if rospy.get_param("~decision_order", "") == "independent":
+            with open(os.path.join(out, "config.json")) as f:
+                self.assertEqual(json.load(f)["decision_order"], "independent")
+            for e in range(episodes):
+                decisions = event_log.read(os.path.join(out, "episodes", "ep_%04d.lcm" % e))["PLANNER_DECISION"]
+                self.assertTrue(decisions)
+                waited = [(d.aircraft_id, d.utime) for d in decisions if d.num_announced or d.announce_wait_ms > 0]
+                self.assertEqual(waited, [], "decision_order: independent, yet these decisions waited")
         if rospy.get_param("~decision_order", "") == "by_id":
             with open(os.path.join(out, "config.json")) as f:
                 self.assertEqual(json.load(f)["decision_order"], "by_id")

@@ -110,8 +110,8 @@ class EpisodeManager:
                   # How a cornered aircraft escapes, and how much it counts on others giving way (#14).
                   "cornered_escape": str(search.get("cornered_escape", "straight_on")),
                   "yield_risk_weight": float(search.get("yield_risk_weight", 0.0)),
-                  # Whether a lower id decides first and announces its move (#14).
-                  "decision_order": str(search.get("decision_order", "independent"))}
+                  # Whether a lower id decides first and announces its move (#14; by_id by default).
+                  "decision_order": str(search.get("decision_order", "by_id"))}
         if config["dynamics"] not in ("point_mass", "jsbsim"):
             # The simulator refuses it too, but it respawns: say so here and stop.
             raise ValueError("dynamics:=%s is not point_mass or jsbsim" % config["dynamics"])
