@@ -8,7 +8,8 @@ planner:
   max_wall_ms: 0.0                # anytime limit on the search (0: none)
   batch_size: 64                  # new leaves per intent-model call (virtual loss); 16 before #13: 64 halves a decision
   horizon_s: 120.0                # tree depth limit: 6 primitives of 20 s per aircraft
-  decision_interval_s: 10.0       # the caller flies a decision this long (paper: planHorizon 10 s)
+  decision_interval_s: 10.0       # the caller flies a decision this long (paper: planHorizon 10 s); the planner node
+                                  # takes it from its launch file's decision_period (the simulator's), 10 by default
   separation_horizontal_m: 500.0  # loss of separation below this (paper's metric)
   separation_vertical_band_m: 0.0 # > 0: pairs further apart vertically are separated; 0: off
   seed: 1                         # breaks exact UCT ties; same seed, same decision
@@ -30,6 +31,9 @@ planner:
   decision_order_range_m: 3000.0  # ... those further away cannot reach it within one move
   decision_order_wait_ms: 4000.0  # ... at most this long in all per decision (wall; below the simulator's decision deadline);
                                   # one that stays silent flies straight on, not waited for again that episode
+  root_move: whole                # or: as_flown (the tree takes the ego's first move to be what it flies before it decides
+                                  # again: the primitive for decision_interval_s, then wings level to the span's end; whole
+                                  # 20 s primitives cannot line up on a final about to be crossed; #14, README)
   reuse_tree: false               # keep the subtree under the decision when the next picture matches
   reuse_position_tolerance_m: 150.0
   reuse_heading_tolerance_deg: 20.0

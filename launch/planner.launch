@@ -26,6 +26,8 @@
        doc="how much more an altitude error counts than a horizontal one in p_r's distance"/>
   <arg name="reference_circuit_temperature" default="50.0"
        doc="p_r kernel temperature while the pattern circuit guides (base, final, after a missed landing) [m]"/>
+  <arg name="decision_period" default="10.0"
+       doc="sim seconds the simulator flies each decision (flight_sim.launch decision_period): overrides decision_interval_s of the planner constants, which root_move: as_flown rolls out after"/>
   <arg name="reference_circuit_rollout" default="10.0"
        doc="while the circuit guides, p_r scores each primitive flown this long, then rolled out wings level: the decision period [s]; 0: whole primitives (the paper)"/>
   <arg name="reference_final_temperature" default="25.0"
@@ -66,6 +68,7 @@
       <param name="reference/vertical_weight" value="$(arg reference_vertical_weight)"/>
       <param name="reference/circuit_temperature_m" value="$(arg reference_circuit_temperature)"/>
       <param name="reference/circuit_rollout_s" value="$(arg reference_circuit_rollout)"/>
+      <param name="decision_period_s" value="$(arg decision_period)"/>
       <param name="reference/final_temperature_m" value="$(arg reference_final_temperature)"/>
       <param name="tree_markers" value="$(arg tree_markers)"/>
       <param name="traffic_topic" value="$(eval '/adsb/traffic_%d' % int(aircraft_id) if adsb else '/traffic')"/>

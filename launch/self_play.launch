@@ -79,6 +79,7 @@
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
+    <arg name="decision_period" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
     <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
@@ -93,6 +94,7 @@
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
+    <arg name="decision_period" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
     <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
@@ -107,6 +109,7 @@
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
+    <arg name="decision_period" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
     <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
@@ -121,6 +124,7 @@
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
+    <arg name="decision_period" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
     <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
@@ -135,6 +139,7 @@
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
+    <arg name="decision_period" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
     <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
@@ -149,6 +154,7 @@
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
+    <arg name="decision_period" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
     <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
@@ -163,6 +169,7 @@
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
+    <arg name="decision_period" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
     <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>
@@ -177,6 +184,7 @@
     <arg name="adsb" value="$(arg adsb)"/>
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
+    <arg name="decision_period" value="$(arg decision_period)"/>
     <arg name="runway_margin" value="$(arg runway_margin)"/>
     <arg name="threshold_height" value="$(arg threshold_height)"/>
   </include>

@@ -74,6 +74,7 @@
     <arg name="intent_deadline_ms" value="$(eval 1000.0 * decision_deadline)"/>
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
+    <arg name="decision_period" value="$(arg decision_period)"/>
   </include>
   <include file="$(find sorts)/launch/planner.launch">
     <arg name="aircraft_id" value="2"/>
@@ -85,6 +86,7 @@
     <arg name="intent_deadline_ms" value="$(eval 1000.0 * decision_deadline)"/>
     <arg name="respawn" value="true"/>
     <arg name="reference_circuit_rollout" value="$(arg decision_period)"/>
+    <arg name="decision_period" value="$(arg decision_period)"/>
   </include>
 
   <!-- The pilot model flies the human second pilot (aircraft 3) and, with input:=pilot_model, the participant (0). -->

@@ -98,6 +98,12 @@ enum class DecisionOrder {
   kById,         // a lower id decides first and announces its move
 };
 
+// What the tree takes the ego's first move to be (PlannerConfig::root_move).
+enum class RootMove {
+  kWhole,    // the primitive for its whole 20 s (the paper)
+  kAsFlown,  // the primitive for decision_interval_s, then wings level to the span's end
+};
+
 struct PlannerConfig {
   double c1 = 2.0;  // weight of S (intent-guided exploration), paper default
   double c2 = 5.0;  // weight of R (reference path), paper default
@@ -113,8 +119,21 @@ struct PlannerConfig {
   double horizon_s = 120.0;
   // For the caller (node, simulation): how long a decision is flown before
   // planning again. 10 s, the paper's planHorizon: half a primitive, so the
-  // ego reacts twice per primitive length. The search does not use it.
+  // ego reacts twice per primitive length. The search uses it only for
+  // root_move: as_flown.
   double decision_interval_s = 10.0;
+  // The ego's first move in the tree. kWhole: its primitive over the whole
+  // span, as every later move. kAsFlown: what the ego flies before it
+  // decides again - the primitive for decision_interval_s - then wings level
+  // at the same airspeed and vertical rate to the span's end (the roll-out
+  // p_r already scores near the runway). With 20 s primitives a tree of
+  // whole moves cannot say "bank 15 deg for 10 s, then straight", the move
+  // that lines up on a final it is about to cross; it turns 73 deg or 4.8 deg
+  // per move and overshoots or drifts past the landing funnel (#14's missed
+  // approaches). The command is the same primitive either way; later moves
+  // and the other aircraft's stay whole. Tree reuse is skipped with it (the
+  // kept subtree was grown below a rolled-out move).
+  RootMove root_move = RootMove::kWhole;
   SeparationConfig separation;
   // How low an arrival may go where (sorts/terrain_clearance.h): a move that
   // sinks below the floor is pruned like one that loses separation.
@@ -262,6 +281,9 @@ class MctsPlanner {
 
   const PlannerConfig& config() const { return config_; }
   const SearchTree& tree() const { return tree_; }
+  // The primitives the ego's first moves in the tree are flown from (root_move:
+  // whole: the library's own; as_flown: rolled out after the decision period).
+  const PrimitiveLibrary& root_moves() const { return root_library_; }
   // Situation index of tree agent i of the last search (0 = ego).
   const std::vector<int>& tree_agents() const { return tree_agents_; }
 
@@ -333,10 +355,18 @@ class MctsPlanner {
   void undo_virtual_loss(int node);
   int select(int node);
   int next_mover(const AgentNodeState* states, int after) const;
+  // The library a tree agent's move number `step` is flown from: the ego's
+  // first move from root_library_ (root_move), every other from library_.
+  const PrimitiveLibrary& moves_of(int slot, int step) const {
+    return slot == 0 && step == 0 ? root_library_ : library_;
+  }
   Decision finish(const std::chrono::steady_clock::time_point& start);
 
   PlannerConfig config_;
   const PrimitiveLibrary& library_;
+  // The ego's first move (root_move): library_ rolled out after
+  // decision_interval_s, or library_'s own primitives with root_move: whole.
+  const PrimitiveLibrary root_library_;
   const Airport& airport_;
   const ValueModel& value_;
   const ReferenceModel& reference_;

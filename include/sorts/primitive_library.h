@@ -21,6 +21,11 @@ struct PrimitiveLibraryConfig {
   double duration = 20.0;              // [s]
   int samples = 20;                    // evenly spaced over [0, duration], inclusive
   double gravity = 9.81;               // [m/s^2]
+  // > 0: each primitive holds its bank only this long [s], then flies on
+  // wings level (same airspeed and vertical rate) to `duration`: a primitive
+  // as flown for one decision period and rolled out (the planner's
+  // root_move: as_flown). 0 (or >= duration): the bank for the whole primitive.
+  double turn_for = 0.0;
 };
 
 // The control held for the length of one primitive.
@@ -65,6 +70,9 @@ class PrimitiveLibrary {
   int id(int airspeed_index, int bank_index, int vertical_rate_index) const;
   // Time of sample k [s].
   double sample_time(int k) const;
+  // How far primitive `id` has turned after t seconds of it [rad] (its yaw
+  // rate times t, or times turn_for after the bank is rolled out).
+  double heading_change(int id, double t) const;
 
   // Body-frame samples (start at the origin, initial heading +x, y left, z up).
   const SuccessorTrajectories::Rows& body_x() const { return body_x_; }
@@ -94,6 +102,7 @@ class PrimitiveLibrary {
 
  private:
   void group_arc_lengths();  // fills body_arc_ and the groups, once
+  double turning_time(double t) const;  // of the first t seconds, how long the bank is held
 
   PrimitiveLibraryConfig config_;
   std::vector<PrimitiveSpec> specs_;

@@ -86,10 +86,25 @@ void validate_config(const PlannerConfig& c) {
   if (!std::isfinite(c.field_crossing.margin) || c.field_crossing.margin < 0.0) bad("field_crossing_margin_m must be >= 0");
 }
 
+namespace {
+
+PrimitiveLibraryConfig root_move_config(const PrimitiveLibrary& library, const PlannerConfig& config) {
+  PrimitiveLibraryConfig c = library.config();
+  // A bad interval is validate_config's to report, in the constructor's body.
+  if (config.root_move == RootMove::kAsFlown && config.decision_interval_s > 0.0 &&
+      config.decision_interval_s < c.duration) {
+    c.turn_for = config.decision_interval_s;
+  }
+  return c;
+}
+
+}  // namespace
+
 MctsPlanner::MctsPlanner(const PlannerConfig& config, const PrimitiveLibrary& library, const Airport& airport,
                          const ValueModel& value, const ReferenceModel& reference, IntentModel& intent)
     : config_(config),
       library_(library),
+      root_library_(root_move_config(library, config)),
       airport_(airport),
       value_(value),
       reference_(reference),
@@ -279,7 +294,7 @@ Eigen::Vector3d MctsPlanner::agent_position_at(int i, double time) const {
     const AgentNodeState& st = tree_.states(current_node_)[slot];
     if (step >= st.steps) return st.position;  // at its current time, or frozen after landing
     const Move& m = moves_[static_cast<size_t>(slot) * max_steps_ + step];
-    return primitive_pose_at(library_, m.primitive, m.start, local).position;
+    return primitive_pose_at(moves_of(slot, step), m.primitive, m.start, local).position;
   }
   // Outside the tree: its predicted motion.
   const int S = library_.samples();
@@ -427,11 +442,12 @@ int MctsPlanner::create_child(int parent, int action) {
   AgentNodeState* st = tree_.states(c);
   AgentNodeState& a = st[m];
   const Pose start{a.position, a.heading};
-  const PrimitiveSpec& spec = library_.spec(action);
+  const PrimitiveLibrary& lib = moves_of(m, a.steps);
+  const PrimitiveSpec& spec = lib.spec(action);
   const AgentInput& input = situation_->agents[static_cast<size_t>(tree_agents_[static_cast<size_t>(m)])];
   const int runway = input.goal_runway;
   const double c0 = std::cos(start.heading), s0 = std::sin(start.heading);
-  const int S = library_.samples();
+  const int S = lib.samples();
   // A departure: no approach, landing or runway test. Each step from one
   // sample to the next that crosses the exit ring outward ends its flight
   // (sorts/departure.h, the judge's definition): through its exit sector and
@@ -442,14 +458,14 @@ int MctsPlanner::create_child(int parent, int action) {
   if (input.departing()) {
     Eigen::Vector3d prev = start.position;
     for (int k = 1; k < S; ++k) {
-      const double bx = library_.body_x()(action, k), by = library_.body_y()(action, k);
+      const double bx = lib.body_x()(action, k), by = lib.body_y()(action, k);
       const Eigen::Vector3d p = start.position + Eigen::Vector3d(c0 * bx - s0 * by, s0 * bx + c0 * by,
-                                                                 library_.body_z()(action, k));
+                                                                 lib.body_z()(action, k));
       const DepartureCrossing crossing = departure_crossing(airport_, input.exit_direction, prev, p);
       prev = p;
       if (crossing == DepartureCrossing::kNone) continue;
       a.position = p;
-      a.heading = units::wrap_angle(start.heading + spec.yaw_rate * library_.sample_time(k));
+      a.heading = units::wrap_angle(start.heading + lib.heading_change(action, lib.sample_time(k)));
       a.landed_at = root_time_ + library_.duration() * a.steps + library_.sample_time(k);
       a.status = crossing == DepartureCrossing::kExit ? AgentStatus::kReachedGoal : AgentStatus::kLeftBoundary;
       break;
@@ -460,10 +476,10 @@ int MctsPlanner::create_child(int parent, int action) {
   // (sorts/landing.h, the judge's definition); onto an occupied runway that
   // is a runway conflict.
   for (int k = 1; k < S && !input.departing(); ++k) {
-    const double bx = library_.body_x()(action, k), by = library_.body_y()(action, k);
+    const double bx = lib.body_x()(action, k), by = lib.body_y()(action, k);
     const Eigen::Vector3d p = start.position + Eigen::Vector3d(c0 * bx - s0 * by, s0 * bx + c0 * by,
-                                                               library_.body_z()(action, k));
-    const double heading = start.heading + spec.yaw_rate * library_.sample_time(k);
+                                                               lib.body_z()(action, k));
+    const double heading = start.heading + lib.heading_change(action, lib.sample_time(k));
     const double along_before = a.approach.last_along;
     const bool lands = advance_approach(airport_, runway, a.approach, p, heading, spec.vertical_rate);
     // Crossing the threshold low over the strip, descending, while it is
@@ -482,7 +498,7 @@ int MctsPlanner::create_child(int parent, int action) {
     break;
   }
   if (a.status == AgentStatus::kFlying) {
-    const Pose end = library_.end_pose(action, start);
+    const Pose end = lib.end_pose(action, start);
     a.position = end.position;
     a.heading = end.heading;
     if (airport_.outside_boundary(a.position)) a.status = AgentStatus::kLeftBoundary;
@@ -564,7 +580,7 @@ void MctsPlanner::build_obstacles(int node, int mover) {
       // Already committed over this span in the tree.
       const Move& mv = moves_[static_cast<size_t>(j) * max_steps_ + k];
       double* x = obstacles_.add_x();
-      place_primitive(library_, mv.primitive, mv.start, x, obstacles_.last_y(), obstacles_.last_z());
+      place_primitive(moves_of(j, k), mv.primitive, mv.start, x, obstacles_.last_y(), obstacles_.last_z());
     } else if (k == 0 && announced(j) >= 0) {
       // Not moved in the tree yet, but its first move is known: it flies it.
       double* x = obstacles_.add_x();
@@ -597,6 +613,8 @@ bool MctsPlanner::try_reuse(const Situation& s) {
   if (!prev_valid_ || prev_choice_ < 0 || tree_.size() == 0) return false;
   // The kept subtree explored replies that an announced move now rules out.
   if (any_announced_) return false;
+  // Its nodes were grown below a rolled-out first move, not the whole one flown since.
+  if (config_.root_move == RootMove::kAsFlown) return false;
   std::vector<int> ids;
   for (int j : tree_agents_) ids.push_back(s.agents[static_cast<size_t>(j)].id);
   if (ids != prev_ids_) return false;
@@ -674,7 +692,7 @@ int MctsPlanner::prune_field_crossings_for(int situation_index) {
 
 void MctsPlanner::reprune_root() {
   const AgentNodeState& st = tree_.states(0)[0];
-  library_.place_all(Pose{st.position, st.heading}, successors_);
+  moves_of(0, 0).place_all(Pose{st.position, st.heading}, successors_);
   collect_moves(0);
   build_obstacles(0, 0);
   const int conflicts = separation_.prune(st.position, successors_, obstacles_, conflict_.data()) +
@@ -695,7 +713,7 @@ bool MctsPlanner::expand(int node) {
   const int m = nd.mover;
   const AgentNodeState& st = tree_.states(node)[m];
   const Pose start{st.position, st.heading};
-  library_.place_all(start, successors_);
+  moves_of(m, st.steps).place_all(start, successors_);
   collect_moves(node);
   build_obstacles(node, m);
   const int conflicts = separation_.prune(st.position, successors_, obstacles_, conflict_.data()) +
@@ -750,7 +768,7 @@ void MctsPlanner::mark_replies_that_need_the_ego_known(int node, int m, int slot
   const Move& first = moves_[0];  // the ego's first move (collect_moves filled the path)
   yield_obstacles_.reset(library_.samples());
   double* x = yield_obstacles_.add_x();
-  place_primitive(library_, first.primitive, first.start, x, yield_obstacles_.last_y(), yield_obstacles_.last_z());
+  place_primitive(moves_of(0, 0), first.primitive, first.start, x, yield_obstacles_.last_y(), yield_obstacles_.last_z());
   yield_obstacles_.finish_last();
   uint8_t* mask = yield_masks_.data() + static_cast<size_t>(slot) * A;
   if (separation_.prune(st.position, successors_, yield_obstacles_, mask) == 0) return;  // nothing to give way to
@@ -990,7 +1008,7 @@ Decision MctsPlanner::finish(const Clock::time_point& start) {
       // it: obstacles_ still holds the root's, since with every root move
       // pruned no search ran after the root's expansion (or re-pruning).
       const AgentNodeState& st = tree_.states(0)[0];
-      library_.place_all(Pose{st.position, st.heading}, successors_);
+      moves_of(0, 0).place_all(Pose{st.position, st.heading}, successors_);
       d.primitive =
           widest_escape(successors_, obstacles_, config_.cornered_escape == CorneredEscape::kStraightOn).primitive;
     }

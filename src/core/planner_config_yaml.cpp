@@ -96,6 +96,8 @@ PlannerConfig planner_config_from_yaml(const std::string& text, const std::strin
   c.cornered_escape = k.choice("cornered_escape", "straight_on", {"straight_on", "coordinated"}) == "coordinated"
                           ? CorneredEscape::kCoordinated
                           : CorneredEscape::kStraightOn;
+  c.root_move = k.choice("root_move", "whole", {"whole", "as_flown"}) == "as_flown" ? RootMove::kAsFlown
+                                                                                       : RootMove::kWhole;
   c.decision_order = k.choice("decision_order", "by_id", {"by_id", "independent"}) == "by_id"
                          ? DecisionOrder::kById
                          : DecisionOrder::kIndependent;

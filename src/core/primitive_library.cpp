@@ -36,6 +36,7 @@ PrimitiveLibrary::PrimitiveLibrary(const PrimitiveLibraryConfig& config) : confi
   require(config.samples >= 2, "samples must be at least 2");
   require(std::isfinite(config.duration) && config.duration > 0.0, "duration must be positive");
   require(std::isfinite(config.gravity) && config.gravity > 0.0, "gravity must be positive");
+  require(std::isfinite(config.turn_for) && config.turn_for >= 0.0, "turn_for must be 0 (whole primitives) or positive");
   for (double v : config.airspeeds) require(std::isfinite(v) && v > 0.0, "airspeeds must be positive");
   for (double b : config.banks) {
     require(std::isfinite(b) && std::abs(b) < units::deg(80.0), "bank angles must be within +-80 deg");
@@ -69,10 +70,19 @@ PrimitiveLibrary::PrimitiveLibrary(const PrimitiveLibraryConfig& config) : confi
         const int row = static_cast<int>(specs_.size());
         specs_.push_back(PrimitiveSpec{v, bank, w, r, static_cast<int>(iv), static_cast<int>(ib),
                                        static_cast<int>(iw)});
+        // Rolled out after turn_for: straight on along the heading reached then.
+        const double turn_t = turning_time(config.duration);
+        double x_turn, y_turn;
+        turn_displacement(vh, r, turn_t, &x_turn, &y_turn);
         for (int k = 0; k < s; ++k) {
           const double t = sample_time(k);
           double x, y;
-          turn_displacement(vh, r, t, &x, &y);
+          if (t <= turn_t) {
+            turn_displacement(vh, r, t, &x, &y);
+          } else {
+            x = x_turn + vh * (t - turn_t) * std::cos(r * turn_t);
+            y = y_turn + vh * (t - turn_t) * std::sin(r * turn_t);
+          }
           body_x_(row, k) = x;
           body_y_(row, k) = y;
           body_z_(row, k) = w * t;
@@ -127,6 +137,12 @@ double PrimitiveLibrary::sample_time(int k) const {
   return config_.duration * static_cast<double>(k) / static_cast<double>(config_.samples - 1);
 }
 
+double PrimitiveLibrary::turning_time(double t) const {
+  return config_.turn_for > 0.0 ? std::min(t, config_.turn_for) : t;
+}
+
+double PrimitiveLibrary::heading_change(int id, double t) const { return spec(id).yaw_rate * turning_time(t); }
+
 Eigen::Matrix3Xd PrimitiveLibrary::body_trajectory(int id) const {
   spec(id);  // bounds check
   Eigen::Matrix3Xd out(3, samples());
@@ -148,7 +164,7 @@ Pose PrimitiveLibrary::end_pose(int id, const Pose& start) const {
   const Eigen::Matrix3Xd path = place(id, start);
   Pose end;
   end.position = path.col(path.cols() - 1);
-  end.heading = units::wrap_angle(start.heading + spec(id).yaw_rate * config_.duration);
+  end.heading = units::wrap_angle(start.heading + heading_change(id, config_.duration));
   return end;
 }
 
@@ -161,7 +177,7 @@ void PrimitiveLibrary::place_all(const Pose& start, SuccessorTrajectories& out) 
   out.end_heading.resize(size());
   for (int i = 0; i < size(); ++i) {
     out.end_heading(i) = units::wrap_angle(start.heading + specs_[static_cast<size_t>(i)].yaw_rate *
-                                                               config_.duration);
+                                                               turning_time(config_.duration));
   }
 }
 

@@ -8,7 +8,7 @@
 namespace sorts {
 
 Pose primitive_pose_at(const PrimitiveLibrary& lib, int id, const Pose& start, double t) {
-  const PrimitiveSpec& spec = lib.spec(id);
+  lib.spec(id);  // bounds check, before the body-frame rows are read
   t = std::clamp(t, 0.0, lib.duration());
   const double dt = lib.duration() / (lib.samples() - 1);
   const int k = std::min(static_cast<int>(t / dt), lib.samples() - 2);
@@ -19,7 +19,7 @@ Pose primitive_pose_at(const PrimitiveLibrary& lib, int id, const Pose& start, d
   const double c = std::cos(start.heading), s = std::sin(start.heading);
   Pose out;
   out.position = start.position + Eigen::Vector3d(c * bx - s * by, s * bx + c * by, bz);
-  out.heading = units::wrap_angle(start.heading + spec.yaw_rate * t);
+  out.heading = units::wrap_angle(start.heading + lib.heading_change(id, t));
   return out;
 }
 

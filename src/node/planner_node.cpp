@@ -179,6 +179,9 @@ class PlannerNode {
     baseline_config_ = baseline_yaml.empty()
                            ? sorts::BaselineConfig{}
                            : sorts::baseline_config_from_yaml(baseline_yaml, "rosparam ~config/baseline");
+    // How long the simulator flies each decision (the launch file's
+    // decision_period): what root_move: as_flown rolls the first move out after.
+    config_.decision_interval_s = pnh_.param("decision_period_s", config_.decision_interval_s);
 
     // Goal: runway and entry direction names -> the ego's arrival path.
     std::string type_error;
@@ -639,7 +642,8 @@ class PlannerNode {
       sorts::Pose start;
       start.position = from.position;
       start.heading = from.heading;
-      const Eigen::Matrix3Xd pts = library_->place(n.action, start);
+      // The ego's first moves as the tree flew them (root_move).
+      const Eigen::Matrix3Xd pts = (n.parent == 0 ? mcts_->root_moves() : *library_).place(n.action, start);
       const double w = std::log1p(n.visits) / std::log1p(root_visits);
       std_msgs::ColorRGBA c;
       c.r = static_cast<float>(w);

@@ -1,7 +1,9 @@
 // The real evaluators on the committed default artefacts: v(s) from
 // config/cost_map.bin and p_r from config/reference_paths.csv.
 #include <cmath>
+#include <iostream>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -9,9 +11,12 @@
 
 #include "sorts/config_yaml.h"
 #include "sorts/landing.h"
+#include "sorts/mcts_planner.h"
 #include "sorts/models.h"
 #include "sorts/pattern_circuit.h"
+#include "sorts/trajectory.h"
 #include "sorts/units.h"
+#include "standin_models.h"
 
 namespace {
 
@@ -383,4 +388,111 @@ TEST(PathReferenceModel, OnFinalTheKernelIsSharper) {
   EXPECT_GT(c(best), 1.5 * a(best));  // the same best primitive, far likelier
   EXPECT_LT((f.p_r(plain, on_base) - f.p_r(sharp, on_base)).abs().maxCoeff(), 1e-15);
   EXPECT_THROW(sharp.set_final_temperature(0.0), std::invalid_argument);
+}
+
+namespace {
+
+struct CaptureFlight {
+  int decisions = -1;  // until the landing; -1: none
+  int passes = 0;      // crossings of the threshold before it that did not land
+  std::string flown;   // each decision: primitive, then along / cross / height / course error at its end
+};
+
+// A SoRTS aircraft alone, flown closed loop by the planner with the real
+// evaluators (cost map, reference paths with the pilot settings the planner
+// node uses) and the analytic stand-in for p_theta: decisions every 10 s,
+// each flown as the simulator flies it (its primitive for 10 s).
+CaptureFlight fly_to_runway_26(const sorts::PlannerConfig& config, const sorts::Pose& start, double airspeed,
+                               int max_decisions) {
+  const Final26 f;
+  const sorts::CostMapValueModel value(f.d.cost_map);
+  sorts::PathReferenceModel reference = f.model();
+  reference.set_circuit_rollout(sorts::PathReferenceModel::kPilotCircuitRollout);
+  reference.set_final_temperature(sorts::PathReferenceModel::kPilotFinalTemperature);
+  sorts::standin::AnalyticIntentModel intent(f.d.library, f.d.airport);
+  sorts::MctsPlanner planner(config, f.d.library, f.d.airport, value, reference, intent);
+  sorts::AgentInput a;
+  a.id = f.key.id;
+  a.is_ego = true;
+  a.goal_runway = f.runway;
+  a.pose = start;
+  a.airspeed = airspeed;
+  const Eigen::Vector3d v(airspeed * std::cos(start.heading), airspeed * std::sin(start.heading), 0.0);
+  for (int k = 10; k >= 0; --k) a.history.push_back(start.position - k * v);
+  sorts::Situation s;
+  s.agents.push_back(a);
+  sorts::ApproachProgress approach;
+  CaptureFlight out;
+  std::ostringstream flown;
+  for (int n = 0; n < max_decisions; ++n) {
+    const sorts::Decision d = planner.plan(s);
+    if (d.primitive < 0) break;
+    sorts::AgentInput& ego = s.agents[0];
+    const sorts::Pose from = ego.pose;
+    const double rate = f.d.library.spec(d.primitive).vertical_rate;
+    for (int k = 1; k <= 10; ++k) {
+      const sorts::Pose p = sorts::primitive_pose_at(f.d.library, d.primitive, from, k);
+      ego.history.push_back(p.position);
+      const double before = approach.last_along;
+      if (sorts::advance_approach(f.d.airport, f.runway, approach, p.position, p.heading, rate)) {
+        out.decisions = n + 1;
+        out.flown = flown.str();
+        return out;
+      }
+      if (before > 0.0 && approach.last_along <= 0.0) ++out.passes;
+    }
+    while (ego.history.size() > 30) ego.history.erase(ego.history.begin());
+    ego.pose = sorts::primitive_pose_at(f.d.library, d.primitive, from, 10.0);
+    ego.airspeed = f.d.library.spec(d.primitive).airspeed;
+    ego.vertical_rate = rate;
+    s.time += 10.0;
+    const sorts::FinalCoordinates c = sorts::final_coordinates(f.d.airport, f.runway, ego.pose.position, ego.pose.heading);
+    flown << "  p" << d.primitive << " (bank " << sorts::units::to_deg(f.d.library.spec(d.primitive).bank)
+          << "): along " << c.along << " cross " << c.cross << " height " << c.height << " course error "
+          << sorts::units::to_deg(c.course_error) << "\n";
+  }
+  out.flown = flown.str();
+  return out;
+}
+
+}  // namespace
+
+// root_move: as_flown, with the real evaluators. Aircraft 1.1-1.8 km out
+// on runway 26's final, 100-150 m to either side of the centreline, up to 30
+// deg off the runway heading, 20 m above the glide path at 60 kt: where SoRTS
+// aircraft turned onto final late or early and went round (in the M = 4
+// table's episode 2 for 20 minutes). "Bank for 10 s, then straight" lines up
+// from most of them, but a tree of whole 20 s moves cannot say it (15 deg for
+// 20 s at 60 kt turns 98 deg, 7 deg 44 deg, both still turning at the end),
+// so such a tree more often chooses between moves that all miss the landing
+// funnel. Flown for 60 s each, with the first move as flown nine in ten of
+// them land, none after passing over the threshold first, and more than with
+// whole first moves (75 against 67 of the 80 when measured).
+TEST(MctsPlanner, AFirstMoveAsFlownLinesUpOnFinalsThatWholeMovesMiss) {
+  const Final26 f;
+  int landed[2] = {0, 0}, went_round[2] = {0, 0}, cases = 0;
+  std::ostringstream missed;
+  for (double along : {1100.0, 1300.0, 1500.0, 1800.0}) {
+    for (double cross : {-150.0, -100.0, 100.0, 150.0}) {
+      for (double course : {-30.0, -10.0, 0.0, 10.0, 30.0}) {
+        sorts::Pose start = f.pose(along, cross, along * std::tan(sorts::units::deg(3.0)) + 20.0);
+        start.heading = f.course + sorts::units::deg(course);
+        ++cases;
+        for (int as_flown = 1; as_flown >= 0; --as_flown) {
+          sorts::PlannerConfig c;
+          c.root_move = as_flown ? sorts::RootMove::kAsFlown : sorts::RootMove::kWhole;
+          const CaptureFlight flight = fly_to_runway_26(c, start, sorts::units::knots(60), 6);
+          landed[as_flown] += flight.decisions > 0;
+          went_round[as_flown] += flight.decisions > 0 && flight.passes > 0;
+          if (as_flown && flight.decisions < 0) {
+            missed << "  " << along << " m out, " << cross << " m, " << course << " deg:\n" << flight.flown;
+          }
+        }
+      }
+    }
+  }
+  std::cout << "landed from " << landed[1] << " of " << cases << " as flown, " << landed[0] << " with whole moves\n";
+  EXPECT_GE(landed[1], 9 * cases / 10) << "as flown missed:\n" << missed.str();
+  EXPECT_GT(landed[1], landed[0]);
+  EXPECT_EQ(went_round[1], 0) << "landings after a pass over the threshold";
 }

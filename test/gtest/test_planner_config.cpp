@@ -43,6 +43,7 @@ TEST(PlannerConfigYaml, CommittedFileHoldsTheDefaults) {
   EXPECT_EQ(c.decision_order, d.decision_order);
   EXPECT_EQ(c.decision_order_range, d.decision_order_range);
   EXPECT_EQ(c.decision_order_wait_ms, d.decision_order_wait_ms);
+  EXPECT_EQ(c.root_move, d.root_move);
   EXPECT_EQ(c.reuse_tree, d.reuse_tree);
   EXPECT_EQ(c.reuse_position_tolerance, d.reuse_position_tolerance);
   EXPECT_NEAR(c.reuse_heading_tolerance, d.reuse_heading_tolerance, 1e-12);
@@ -92,6 +93,8 @@ TEST(PlannerConfigYaml, ReadsChoicesAndRosparamStyleMaps) {
   EXPECT_EQ(o.decision_order, sorts::DecisionOrder::kById);
   EXPECT_EQ(o.decision_order_range, 2500.0);
   EXPECT_EQ(o.decision_order_wait_ms, 1500.0);
+  EXPECT_EQ(c.root_move, sorts::RootMove::kWhole);  // the paper's, until measured otherwise
+  EXPECT_EQ(sorts::planner_config_from_yaml("root_move: as_flown\n", "rosparam").root_move, sorts::RootMove::kAsFlown);
 }
 
 TEST(PlannerConfigYaml, BadFilesNameTheKey) {
@@ -101,6 +104,7 @@ TEST(PlannerConfigYaml, BadFilesNameTheKey) {
   expect_error("planner:\n  cornered_escape: left\n", "planner.cornered_escape must be one of");
   expect_error("planner:\n  yield_risk_weight: 1.5\n", "yield_risk_weight must be in [0, 1]");
   expect_error("planner:\n  decision_order: first\n", "planner.decision_order must be one of");
+  expect_error("planner:\n  root_move: rolled\n", "planner.root_move must be one of");
   expect_error("planner:\n  decision_order_range_m: 0\n", "decision_order_range_m must be positive");
   expect_error("planner:\n  decision_order_wait_ms: -1\n", "decision_order_wait_ms must be in [0, 60000]");
   expect_error("planner:\n  batch_size: 0\n", "batch_size must be >= 1");

@@ -187,6 +187,60 @@ TEST(PrimitiveLibrary, UnusableConfigsAreRefusedWithAReason) {
   config.vertical_rates = {0.0};
   config.samples = 1;
   EXPECT_THROW(PrimitiveLibrary{config}, std::invalid_argument);
+  config.samples = 20;
+  config.turn_for = -1.0;
+  try {
+    PrimitiveLibrary lib(config);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("turn_for"), std::string::npos) << e.what();
+  }
+}
+
+// turn_for: a primitive as flown for one decision period, then rolled out.
+// Up to turn_for it is the whole primitive; after it, wings level along the
+// heading reached then, at the same speed and vertical rate.
+TEST(PrimitiveLibrary, ARolledOutPrimitiveTurnsOnlyForItsTurnTime) {
+  const PrimitiveLibrary whole = default_library();
+  sorts::PrimitiveLibraryConfig config = whole.config();
+  config.turn_for = 10.0;
+  const PrimitiveLibrary rolled(config);
+  ASSERT_EQ(rolled.size(), whole.size());
+  const int id = find_id(whole, 30.8667, u::deg(15.0), 0.0);
+  ASSERT_GE(id, 0);
+  const double yaw = whole.spec(id).yaw_rate, v = whole.spec(id).airspeed;
+  EXPECT_NEAR(rolled.heading_change(id, 5.0), yaw * 5.0, 1e-12);
+  EXPECT_NEAR(rolled.heading_change(id, 20.0), yaw * 10.0, 1e-12);  // 48.8 deg at 60 kt, not 97.6
+  EXPECT_NEAR(whole.heading_change(id, 20.0), yaw * 20.0, 1e-12);
+  EXPECT_NEAR(u::to_deg(yaw * 10.0), 48.8, 0.1);
+  for (int k = 0; k < whole.samples(); ++k) {
+    const double t = whole.sample_time(k);
+    if (t <= 10.0) {
+      EXPECT_NEAR(rolled.body_x()(id, k), whole.body_x()(id, k), 1e-9) << k;
+      EXPECT_NEAR(rolled.body_y()(id, k), whole.body_y()(id, k), 1e-9) << k;
+      continue;
+    }
+    // Straight on from the pose at 10 s: on the tangent there, v (t - 10) further.
+    const double h = yaw * 10.0;
+    const double x10 = v / yaw * std::sin(h), y10 = v / yaw * (1.0 - std::cos(h));
+    EXPECT_NEAR(rolled.body_x()(id, k), x10 + v * (t - 10.0) * std::cos(h), 1e-6) << k;
+    EXPECT_NEAR(rolled.body_y()(id, k), y10 + v * (t - 10.0) * std::sin(h), 1e-6) << k;
+    EXPECT_NEAR(rolled.body_z()(id, k), whole.body_z()(id, k), 1e-12) << k;
+  }
+  const sorts::Pose start{Eigen::Vector3d(100.0, -50.0, 700.0), 0.3};
+  const sorts::Pose end = rolled.end_pose(id, start);
+  EXPECT_NEAR(end.heading, 0.3 + yaw * 10.0, 1e-12);
+  sorts::SuccessorTrajectories all;
+  rolled.place_all(start, all);
+  EXPECT_NEAR(all.end_heading(id), end.heading, 1e-12);
+  EXPECT_NEAR(all.x(id, whole.samples() - 1), end.position.x(), 1e-9);
+  EXPECT_NEAR(all.y(id, whole.samples() - 1), end.position.y(), 1e-9);
+  // Straight primitives are the same either way; turn_for 0 is the whole library.
+  const int straight = find_id(whole, 30.8667, 0.0, 0.0);
+  for (int k = 0; k < whole.samples(); ++k) EXPECT_NEAR(rolled.body_x()(straight, k), whole.body_x()(straight, k), 1e-9);
+  config.turn_for = 0.0;
+  const PrimitiveLibrary again(config);
+  EXPECT_EQ((again.body_y() - whole.body_y()).abs().maxCoeff(), 0.0);
 }
 
 // The paper's library, sample by sample. Reference primitives are matched to

@@ -111,7 +111,9 @@ class EpisodeManager:
                   "cornered_escape": str(search.get("cornered_escape", "straight_on")),
                   "yield_risk_weight": float(search.get("yield_risk_weight", 0.0)),
                   # Whether a lower id decides first and announces its move (#14; by_id by default).
-                  "decision_order": str(search.get("decision_order", "by_id"))}
+                  "decision_order": str(search.get("decision_order", "by_id")),
+                  # What the tree takes the ego's first move to be (#14; whole by default).
+                  "root_move": str(search.get("root_move", "whole"))}
         if config["dynamics"] not in ("point_mass", "jsbsim"):
             # The simulator refuses it too, but it respawns: say so here and stop.
             raise ValueError("dynamics:=%s is not point_mass or jsbsim" % config["dynamics"])

@@ -46,7 +46,8 @@ CONFIG_KEYS = {"agents": None, "planner": None, "seed": None, "scenario": None, 
                "pattern_max_airspeed_kt": 0.0, "pattern_speed_radius_m": 3000.0,
                "field_crossing_above_pattern_m": 0.0,
                # Folders from before the key escaped straight on.
-               "cornered_escape": "straight_on", "yield_risk_weight": 0.0, "decision_order": "independent"}
+               "cornered_escape": "straight_on", "yield_risk_weight": 0.0, "decision_order": "independent",
+               "root_move": "whole"}
 
 # The package's own planner constants, as roslaunch's $(find sorts) names
 # them in an installed workspace (config.json records "" for them).
