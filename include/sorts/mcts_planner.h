@@ -128,9 +128,9 @@ struct PlannerConfig {
   // at the same airspeed and vertical rate to the span's end (the roll-out
   // p_r already scores near the runway). With 20 s primitives a tree of
   // whole moves cannot say "bank 15 deg for 10 s, then straight", the move
-  // that lines up on a final it is about to cross; it turns 73 deg or 4.8 deg
-  // per move and overshoots or drifts past the landing funnel (#14's missed
-  // approaches). The command is the same primitive either way; later moves
+  // that lines up on a final it is about to cross; at 60 kt 15 deg for 20 s
+  // turns 98 deg and 7 deg 44 deg, both still turning at the end, so it
+  // overshoots or drifts past the landing funnel (#14's missed approaches). The command is the same primitive either way; later moves
   // and the other aircraft's stay whole. Tree reuse is skipped with it (the
   // kept subtree was grown below a rolled-out move).
   RootMove root_move = RootMove::kWhole;

@@ -176,8 +176,7 @@ void PrimitiveLibrary::place_all(const Pose& start, SuccessorTrajectories& out) 
   out.placed_from = this;
   out.end_heading.resize(size());
   for (int i = 0; i < size(); ++i) {
-    out.end_heading(i) = units::wrap_angle(start.heading + specs_[static_cast<size_t>(i)].yaw_rate *
-                                                               turning_time(config_.duration));
+    out.end_heading(i) = units::wrap_angle(start.heading + heading_change(i, config_.duration));
   }
 }
 

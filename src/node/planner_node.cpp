@@ -181,7 +181,13 @@ class PlannerNode {
                            : sorts::baseline_config_from_yaml(baseline_yaml, "rosparam ~config/baseline");
     // How long the simulator flies each decision (the launch file's
     // decision_period): what root_move: as_flown rolls the first move out after.
-    config_.decision_interval_s = pnh_.param("decision_period_s", config_.decision_interval_s);
+    const double period = pnh_.param("decision_period_s", config_.decision_interval_s);
+    if (period != config_.decision_interval_s) {
+      ROS_WARN("sorts_planner %d: decision_interval_s %.1f of the planner constants replaced by the launch file's "
+               "decision_period %.1f s (how long the simulator flies each decision)",
+               aircraft_id_, config_.decision_interval_s, period);
+    }
+    config_.decision_interval_s = period;
 
     // Goal: runway and entry direction names -> the ego's arrival path.
     std::string type_error;

@@ -69,7 +69,7 @@ experiments write them and TrajAir records them):
   traffic, a half turn about the runway's midpoint, so N to 26 meets S to
   08). Two pilots flying the same approach: the distance a planner that
   flew "like a pilot", but not like that one pilot, would be expected to
-  keep (on TrajAir median 0.64 km, p90 1.05 km).
+  keep (on TrajAir median 0.64 km, p90 1.03 km).
 
 Every figure is computed on the track up to the sample where it lands by
 the definition (a roll-out after it does not count); a track that does not
@@ -179,12 +179,15 @@ def counterparts(airport, real):
     turns into this one's, moved onto this runway, and its distance to this
     arrival (real_distance_m, to this arrival continued to the gate). Pairs
     without a counterpart, or whose distance is not measured, are left out."""
+    runways = range(len(airport.runways))
+    transforms = {(a, b): runway_transform(airport, a, b) for a in runways for b in runways if a != b}
+    by_name = sorted(real.items(), key=lambda kv: kv[1].name)
     out = {}
     for (entry, r), arrival in real.items():
-        for (other_entry, other_r), other in sorted(real.items(), key=lambda kv: kv[1].name):
+        for (other_entry, other_r), other in by_name:
             if other_r == r:
                 continue
-            move, turn_entry = runway_transform(airport, other_r, r)
+            move, turn_entry = transforms[(other_r, r)]
             if turn_entry(other_entry) != entry:
                 continue
             d = real_distance_m(airport, move(other.xyz), arrival.judged)
